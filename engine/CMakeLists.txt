@@ -1,0 +1,1 @@
+# engine: generic batch machinery (config, grid, task graph, artefact cache, results, CLI). No geometry.

@@ -1,0 +1,57 @@
+#pragma once
+// The one mesh type every stage passes around: an indexed triangle list.
+// Plain arrays (not OpenMesh) so that artefacts are cheap to copy, hash and compare; OpenMesh is used
+// inside the stages that need its algorithms (I/O, decimation, subdivision) through to_openmesh/from_openmesh.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace umbi {
+
+using Vec3 = Eigen::Vector3d;
+using Face = std::array<int, 3>;
+
+struct Mesh {
+  std::vector<Vec3> V;  // vertex positions, file units
+  std::vector<Face> F;  // triangles, counter-clockwise seen from outside (outward normals)
+
+  std::size_t nv() const { return V.size(); }
+  std::size_t nf() const { return F.size(); }
+  bool empty() const { return V.empty() || F.empty(); }
+};
+
+struct BBox {
+  Vec3 lo{Vec3::Constant(0.0)}, hi{Vec3::Constant(0.0)};
+  double diagonal() const { return (hi - lo).norm(); }
+  Vec3 center() const { return 0.5 * (lo + hi); }
+};
+
+BBox bounding_box(const std::vector<Vec3>& points);
+inline BBox bounding_box(const Mesh& m) { return bounding_box(m.V); }
+// Length of the axis-aligned bounding-box diagonal: the paper's unit for every scale and strength.
+inline double bbox_diagonal(const Mesh& m) { return bounding_box(m).diagonal(); }
+
+// Unnormalised face normal (twice the area times the unit normal).
+Vec3 face_normal_area(const Mesh& m, std::size_t f);
+double face_area(const Mesh& m, std::size_t f);
+double surface_area(const Mesh& m);
+// Signed volume (divergence theorem); negative when the faces point inward.
+double signed_volume(const Mesh& m);
+double mean_edge_length(const Mesh& m);
+// Area-weighted vertex normals, unit length (zero vector for isolated vertices).
+std::vector<Vec3> vertex_normals(const Mesh& m);
+
+// Reverses every face's orientation in place.
+void flip_orientation(Mesh& m);
+// Removes vertices that no face references; returns how many were removed. Face indices are remapped,
+// vertex order otherwise kept.
+std::size_t remove_unreferenced_vertices(Mesh& m);
+
+// Order-independent but content-sensitive 64-bit fingerprint (FNV-1a over the raw arrays); used as
+// an artefact identity, not as a cryptographic hash.
+std::uint64_t fingerprint(const Mesh& m);
+
+}  // namespace umbi

@@ -1,0 +1,2 @@
+add_executable(umbibatch umbibatch_main.cpp)
+target_link_libraries(umbibatch PRIVATE umbi_mesh umbi_warnings)

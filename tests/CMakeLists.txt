@@ -1,0 +1,15 @@
+include(GoogleTest)
+# umbi_add_test(name SOURCES a.cpp b.cpp LIBS lib...) — one gtest executable, cases discovered for CTest.
+function(umbi_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main umbi_warnings)
+  target_compile_definitions(${name} PRIVATE UMBI_TEST_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data/meshes"
+                                             UMBI_BINARY="$<TARGET_FILE:umbibatch>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+foreach(area engine mesh synthetic attacks metrics curvature umbilics geodesic partition remesh spectral pipelines)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
