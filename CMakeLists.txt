@@ -29,7 +29,9 @@ find_package(CLI11 REQUIRED)
 
 # Warnings and sanitizers live on one INTERFACE target every project target links.
 add_library(umbi_warnings INTERFACE)
-target_compile_options(umbi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+target_compile_options(umbi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter
+  # GCC 12 false positives inside libstdc++ (std::variant, std::string), see GCC bugs 105329 / 107138.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>)
 if(UMBI_SANITIZE)
   target_compile_options(umbi_warnings INTERFACE -fsanitize=${UMBI_SANITIZE} -fno-omit-frame-pointer)
   target_link_options(umbi_warnings INTERFACE -fsanitize=${UMBI_SANITIZE})

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "engine/hash.hpp"
+
 namespace umbi {
 
 class Rng {
@@ -25,21 +27,8 @@ class Rng {
   std::uint64_t state_;
 };
 
-// Mixes values into a seed: seed = hash(parent, value). Used to derive per-stage / per-element streams
-// from identity, never from execution order (STYLE habit 4).
-constexpr std::uint64_t mix_seed(std::uint64_t parent, std::uint64_t value) {
-  std::uint64_t z = parent ^ (value + 0x9e3779b97f4a7c15ull + (parent << 6) + (parent >> 2));
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-constexpr std::uint64_t hash_string(std::string_view s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (char c : s) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+// Seeds derive from identity (engine/hash.hpp): seed = mix_seed(parent, hash_string(name)).
+using engine::hash_string;
+using engine::mix_seed;
 
 }  // namespace umbi

@@ -1,1 +1,6 @@
-int main() { return 0; }
+#include "pipelines/pipelines.hpp"
+
+int main(int argc, char** argv) {
+  auto app = umbi::app::make_application();
+  return engine::run_cli(app, argc, argv);
+}

@@ -1,0 +1,149 @@
+#include "cli.hpp"
+
+#include "config.hpp"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <iostream>
+
+namespace engine {
+
+std::vector<std::string> data_roots(const std::vector<std::string>& flags, const std::vector<std::string>& defaults) {
+  std::vector<std::string> roots = flags;
+  if (const char* env = std::getenv("UMBI_DATA")) {
+    std::string s = env;
+    std::size_t a = 0;
+    while (a <= s.size()) {
+      const auto b = s.find(':', a);
+      const std::string part = s.substr(a, b == std::string::npos ? std::string::npos : b - a);
+      if (!part.empty()) roots.push_back(part);
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
+  }
+  roots.insert(roots.end(), defaults.begin(), defaults.end());
+  return roots;
+}
+
+namespace {
+Schema schema_with_pipelines(Application& app) {
+  Schema s = app.schema;
+  s.pipeline_names.clear();
+  for (const auto& [n, p] : app.pipelines) s.pipeline_names.push_back(n);
+  s.pipeline_parameters = [&app](const std::string& name) -> const std::vector<ParamSpec>* {
+    auto it = app.pipelines.find(name);
+    return it == app.pipelines.end() ? nullptr : &it->second.parameters;
+  };
+  return s;
+}
+}  // namespace
+
+int run_cli(Application& app, int argc, char** argv) {
+  CLI::App cli{app.description, app.name};
+  cli.require_subcommand(1);
+  std::string log_level = "info";
+  std::vector<std::string> root_flags;
+  cli.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->check(
+      CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  cli.add_option("--data-root", root_flags, "folder searched for relative dataset paths (repeatable; also UMBI_DATA)");
+  int exit_code = 0;
+
+  // run
+  RunSettings rs;
+  std::string run_config;
+  std::vector<std::string> sets;
+  std::string shard;
+  auto* run = cli.add_subcommand("run", "run every cell of an experiment config (resumes an interrupted run)");
+  run->add_option("config", run_config, "experiment YAML")->required()->check(CLI::ExistingFile);
+  run->add_option("--threads", rs.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  run->add_option("--output", rs.output, "output folder (default: the config's output)");
+  run->add_option("--cell", rs.only_cells, "run only this cell (id or index; repeatable)");
+  run->add_option("--set", sets, "override a parameter: name=value (repeatable)");
+  run->add_option("--shard", shard, "run shard I/N of the cells (0-based I)");
+  run->add_flag("!--no-resume", rs.resume, "recompute every cell, ignoring an existing cells.csv");
+  run->add_flag("!--no-progress", rs.progress, "no progress line");
+  run->add_option("--data-root", root_flags, "folder searched for relative dataset paths (repeatable)");
+
+  // validate
+  std::string val_config;
+  std::vector<std::string> val_sets;
+  bool val_params = false;
+  auto* validate = cli.add_subcommand("validate", "check a config strictly and print the grid of cells");
+  validate->add_option("config", val_config, "experiment YAML")->required()->check(CLI::ExistingFile);
+  validate->add_option("--set", val_sets, "override a parameter: name=value (repeatable)");
+  validate->add_flag("--params", val_params, "also list the pipeline's parameters with their defaults");
+
+  if (app.add_commands) app.add_commands(cli, exit_code, root_flags);
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = cli.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  auto logger = spdlog::stderr_color_mt("umbi");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+
+  const Schema schema = schema_with_pipelines(app);
+  try {
+    if (*run) {
+      if (!shard.empty()) {
+        const auto slash = shard.find('/');
+        try {
+          if (slash == std::string::npos) throw std::invalid_argument("");
+          rs.shard_index = std::stoi(shard.substr(0, slash));
+          rs.shard_count = std::stoi(shard.substr(slash + 1));
+        } catch (const std::exception&) {
+          std::cerr << "--shard expects I/N, e.g. 0/4\n";
+          return 2;
+        }
+        if (rs.shard_count < 1 || rs.shard_index < 0 || rs.shard_index >= rs.shard_count) {
+          std::cerr << "--shard " << shard << ": need 0 <= I < N\n";
+          return 2;
+        }
+      }
+      const Experiment x = load_experiment_file(run_config, schema, sets);
+      rs.config_path = run_config;
+      rs.data_roots = data_roots(root_flags, app.default_data_roots);
+      const auto sum = run_experiment(x, app.pipelines.at(x.pipeline), rs);
+      spdlog::info("{}: {} cells, {} ok, {} failed ({} run now, {} resumed); results in {}/cells.csv", x.name, sum.total,
+                   sum.ok, sum.failed, sum.ran, sum.skipped, sum.output);
+      return sum.failed ? 1 : 0;
+    }
+    if (*validate) {
+      const Experiment x = load_experiment_file(val_config, schema, val_sets);
+      std::cout << x.name << ": pipeline " << x.pipeline << ", " << x.datasets.size() << " datasets x " << x.attacks.size()
+                << " attack settings";
+      std::size_t combos = x.cells.size() / std::max<std::size_t>(1, x.datasets.size() * x.attacks.size());
+      if (combos > 1) std::cout << " x " << combos << " parameter combinations";
+      std::cout << " = " << x.cells.size() << " cells; output " << x.output << "\n";
+      if (val_params)
+        for (const auto& sp : x.parameter_specs)
+          std::cout << "  param " << sp.name << " = " << format_value(sp.fallback) << "  " << sp.doc << "\n";
+      std::cout << "cell,cell_id,dataset,attack,param,strength,seed";
+      for (const auto& n : x.swept_parameters) std::cout << "," << n;
+      std::cout << "\n";
+      for (const auto& c : x.cells) {
+        const auto& a = x.attacks[c.attack];
+        std::cout << c.index << "," << c.id << "," << x.datasets[c.dataset].name << "," << a.type << "," << a.param << ","
+                  << a.strength << "," << c.seed;
+        for (const auto& n : x.swept_parameters) std::cout << "," << format_value(c.parameters.at(n));
+        std::cout << "\n";
+      }
+      return 0;
+    }
+  } catch (const ConfigError& e) {
+    std::cerr << "config error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  return exit_code;
+}
+
+}  // namespace engine

@@ -1,0 +1,124 @@
+// Geometry subcommands of umbibatch: one mesh at a time, for trying a stage by hand.
+#include "attacks/attacks.hpp"
+#include "engine/cli.hpp"
+#include "metrics/metrics.hpp"
+#include "pipelines/attack_schema.hpp"
+#include "pipelines/commands.hpp"
+#include "pipelines/datasets.hpp"
+#include "pipelines/nodes.hpp"
+
+#include <iostream>
+
+namespace umbi::app {
+
+namespace {
+
+struct AttackCmd {
+  std::string in, out, type;
+  double strength = 0;
+  bool has_strength = false;
+  std::uint64_t seed = 1;
+  std::vector<std::string> sets;
+};
+
+int run_attack(const AttackCmd& a) {
+  // Reuse the config intake so that the command accepts exactly what a config accepts.
+  const engine::AttackSchema* schema = nullptr;
+  for (const auto& s : attack_schemas())
+    if (s.type == a.type) schema = &s;
+  if (!schema) {
+    std::cerr << "unknown attack type '" << a.type << "'; known:";
+    for (const auto& s : attack_schemas()) std::cerr << " " << s.type;
+    std::cerr << "\n";
+    return 2;
+  }
+  std::string yaml = "{type: " + a.type;
+  if (!schema->sweep_key.empty()) {
+    if (!a.has_strength) {
+      std::cerr << "attack " << a.type << " needs --strength (its " << schema->sweep_key << ")\n";
+      return 2;
+    }
+    yaml += ", " + schema->sweep_key + ": " + engine::format_number(a.strength);
+  }
+  for (const auto& s : a.sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) {
+      std::cerr << "--set expects key=value, got '" << s << "'\n";
+      return 2;
+    }
+    yaml += ", " + s.substr(0, eq) + ": " + s.substr(eq + 1);
+  }
+  yaml += "}";
+  engine::Schema sch;
+  sch.attacks = attack_schemas();
+  sch.dataset_intake = dataset_intake;
+  sch.pipeline_names = {"distortion"};
+  sch.pipeline_parameters = [](const std::string&) { return nullptr; };
+  sch.validate_attack = [](const engine::AttackInstance& i) { attacks::validate_attack_options(to_attack_options(i)); };
+  const auto cfg = engine::ConfigNode::load_string("{name: attack, pipeline: distortion, datasets: [{name: in, path: " + a.in +
+                                                       "}], attacks: [" + yaml + "]}",
+                                                   "attack options");
+  const auto x = engine::load_experiment(cfg, sch);
+  const auto loaded = load_mesh(a.in);
+  const auto result = attacks::apply_attack(loaded.mesh, to_attack_options(x.attacks.front()), a.seed);
+  save_mesh(a.out, result.mesh);
+  const auto d = attacked_distance(loaded.mesh, result, [] {
+    engine::ParamSet p;
+    p.set("metrics.samples", 200000LL);
+    return p;
+  }());
+  std::cout << a.in << " -> " << a.out << ": " << a.type;
+  if (!schema->sweep_key.empty()) std::cout << " " << schema->sweep_key << "=" << engine::format_number(a.strength);
+  std::cout << " seed=" << a.seed << "\n";
+  if (result.transform) {
+    const auto& T = *result.transform;
+    std::cout << "transform: scale " << T.s << ", translation " << T.t.transpose() << ", rotation rows " << T.R.row(0) << " | "
+              << T.R.row(1) << " | " << T.R.row(2) << "\n";
+  }
+  std::cout << "vertices " << loaded.mesh.nv() << " -> " << result.mesh.nv() << ", faces " << loaded.mesh.nf() << " -> "
+            << result.mesh.nf() << "\n";
+  std::cout << "rms_diag=" << engine::format_number(d.rms_diag) << "% hausdorff_diag=" << engine::format_number(d.hausdorff_diag)
+            << "%\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::string>& roots) {
+  auto a = std::make_shared<AttackCmd>();
+  auto* attack = cli.add_subcommand("attack", "apply one attack to one mesh file and report its distortion");
+  attack->add_option("in", a->in, "input mesh (.off .obj .ply .stl)")->required()->check(CLI::ExistingFile);
+  attack->add_option("out", a->out, "output mesh (format by extension)")->required();
+  attack->add_option("--type", a->type, "none noise smoothing decimation subdivision rst cropping quantization reorder")->required();
+  attack->add_option("--strength", a->strength,
+                     "sweep value: % for noise, decimation and cropping; iterations for smoothing and subdivision; bits for "
+                     "quantization; ignored by rst and reorder")
+      ->each([a](const std::string&) { a->has_strength = true; });
+  attack->add_option("--seed", a->seed, "random seed (noise, rst, cropping, reorder)");
+  attack->add_option("--set", a->sets, "other attack option key=value, as in a config (e.g. lambda=0.2, scheme=midpoint)");
+  attack->callback([a, &exit_code] {
+    try {
+      exit_code = run_attack(*a);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      exit_code = 2;
+    }
+  });
+
+  auto info_path = std::make_shared<std::string>();
+  auto* info = cli.add_subcommand("info", "load a mesh and print its loading report (exit 1 if it cannot be loaded)");
+  info->add_option("mesh", *info_path, "mesh file")->required();
+  info->callback([info_path, &exit_code] {
+    try {
+      const auto loaded = load_mesh(*info_path);
+      std::cout << format_report(loaded.report);
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      exit_code = 1;
+    }
+  });
+  (void)roots;
+}
+
+}  // namespace umbi::app
