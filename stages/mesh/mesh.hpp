@@ -3,6 +3,7 @@
 // Plain arrays (not OpenMesh) so that artefacts are cheap to copy, hash and compare; OpenMesh is used
 // inside the stages that need its algorithms (I/O, decimation, subdivision) through to_openmesh/from_openmesh.
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross(): used by mesh.cpp/topology.cpp and every stage on Vec3
 #include <array>
 #include <cstddef>
 #include <cstdint>

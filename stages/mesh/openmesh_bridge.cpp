@@ -23,13 +23,13 @@ Mesh from_openmesh(const OMMesh& om) {
   Mesh m;
   std::vector<int> map(om.n_vertices(), -1);
   for (const auto v : om.vertices()) {
-    if (om.status(v).deleted()) continue;
+    if (om.has_vertex_status() && om.status(v).deleted()) continue;
     map[v.idx()] = static_cast<int>(m.V.size());
     const auto& p = om.point(v);
     m.V.emplace_back(p[0], p[1], p[2]);
   }
   for (const auto f : om.faces()) {
-    if (om.status(f).deleted()) continue;
+    if (om.has_face_status() && om.status(f).deleted()) continue;
     Face t{};
     int k = 0;
     for (const auto v : om.fv_range(f)) {

@@ -49,7 +49,7 @@ const std::vector<engine::AttackSchema>& attack_schemas() {
                  "umbrella Laplacian smoothing (Jacobi)"});
     v.push_back({"decimation", "strength",
                  {num("strength", 15.0, 0.0, 99.0, "% of vertices removed"),
-                  num("max_normal_deviation", 60.0, 0.0, 180.0, "degrees a face normal may turn per collapse"),
+                  num("max_normal_deviation", 60.0, 1e-6, 180.0, "degrees a face normal may turn per collapse"),
                   num("max_aspect_ratio", 10.0, std::nullopt, std::nullopt, "aspect-ratio limit of new triangles (<= 0: off)")},
                  "quadric edge-collapse decimation"});
     v.push_back({"subdivision", "iterations",

@@ -6,6 +6,10 @@
 #include "pipelines/commands.hpp"
 #include "pipelines/datasets.hpp"
 #include "pipelines/nodes.hpp"
+#include "pipelines/umbilic_nodes.hpp"
+
+#include <filesystem>
+#include <tbb/parallel_for.h>
 
 #include <iostream>
 
@@ -82,6 +86,67 @@ int run_attack(const AttackCmd& a) {
   return 0;
 }
 
+// Parameters from their defaults and --set key=value overrides (checked against their specs).
+engine::ParamSet params_with_overrides(const std::vector<engine::ParamSpec>& specs, const std::vector<std::string>& sets) {
+  engine::ParamSet p;
+  for (const auto& sp : specs) p.set(sp.name, sp.fallback);
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    const std::string key = s.substr(0, eq);
+    const engine::ParamSpec* spec = nullptr;
+    for (const auto& sp : specs)
+      if (sp.name == key) spec = &sp;
+    if (eq == std::string::npos || !spec) {
+      std::string known;
+      for (const auto& sp : specs) known += " " + sp.name;
+      throw std::invalid_argument("--set " + s + ": expected key=value with key one of" + known);
+    }
+    p.set(key, engine::parse_value(s.substr(eq + 1), *spec));
+  }
+  return p;
+}
+
+struct UmbilicsCmd {
+  std::string mesh, out;
+  std::vector<std::string> sets;
+};
+
+int run_umbilics(const UmbilicsCmd& c) {
+  const auto params = params_with_overrides(umbilic_params(), c.sets);
+  const auto o = umbilic_options(params);
+  const auto loaded = load_mesh(c.mesh);
+  const auto pm = prepare_mesh(loaded.mesh);
+  std::vector<umbilics::ScaleUmbilics> scales(o.curvature.scales_percent.size());
+  std::vector<curvature::CurvatureField> fields(scales.size());
+  tbb::parallel_for(std::size_t(0), scales.size(), [&](std::size_t i) {
+    const double pct = o.curvature.scales_percent[i];
+    fields[i] = pm.estimator->at_radius(pct / 100.0 * pm.diagonal);
+    if (o.filter.steps > 0) fields[i] = curvature::filter(*pm.mesh, *pm.topology, fields[i], o.filter);
+    scales[i] = umbilics::detect_at_scale(*pm.mesh, *pm.topology, fields[i], o.detect, pm.euler);
+    scales[i].radius_percent = pct;
+  });
+  const auto selected = umbilics::select_robust(*pm.mesh, scales, o.select);
+  std::filesystem::create_directories(c.out);
+  const std::string dir = c.out + "/";
+  umbilics::write_umbilics_csv(dir + "umbilics.csv", selected);
+  umbilics::write_umbilics_raw_csv(dir + "umbilics_raw.csv", scales);
+  umbilics::write_umbilics_ply(dir + "umbilics.ply", selected);
+  // Curvature index (Fig 8.2) at the scale closest to 1 % of the diagonal.
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < scales.size(); ++i)
+    if (std::abs(std::log(o.curvature.scales_percent[i])) < std::abs(std::log(o.curvature.scales_percent[best]))) best = i;
+  umbilics::write_curvature_index_ply(dir + "curvature_index.ply", *pm.mesh, fields[best]);
+  std::cout << c.mesh << ": " << loaded.mesh.nv() << " vertices, chi=" << pm.euler << "\n";
+  for (const auto& s : scales)
+    std::cout << "scale=" << engine::format_number(s.radius_percent) << " raw=" << s.raw.size() << " simplified=" << s.simplified.size()
+              << " residual=" << engine::format_number(s.residual) << "\n";
+  std::size_t w = 0;
+  for (const auto& u : selected) w += u.wedge;
+  std::cout << "selected=" << selected.size() << " wedges=" << w << " trisectors=" << selected.size() - w << " -> " << dir
+            << "umbilics.csv, umbilics_raw.csv, umbilics.ply, curvature_index.ply\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::string>& roots) {
@@ -116,6 +181,19 @@ void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::strin
     } catch (const std::exception& e) {
       std::cerr << "error: " << e.what() << "\n";
       exit_code = 1;
+    }
+  });
+  auto u = std::make_shared<UmbilicsCmd>();
+  auto* umb = cli.add_subcommand("umbilics", "robust umbilics of one mesh (section 8.2): CSVs, PLYs and a per-scale line");
+  umb->add_option("mesh", u->mesh, "mesh file")->required()->check(CLI::ExistingFile);
+  umb->add_option("--out", u->out, "output folder")->required();
+  umb->add_option("--set", u->sets, "parameter key=value (curvature.scales, filter.steps, umbilics.match, ...)");
+  umb->callback([u, &exit_code] {
+    try {
+      exit_code = run_umbilics(*u);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      exit_code = 2;
     }
   });
   (void)roots;

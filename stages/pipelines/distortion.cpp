@@ -16,15 +16,7 @@ engine::PipelineDecl distortion_pipeline() {
   p.name = "distortion";
   p.doc = "attack each dataset and measure the symmetric surface distance to the original";
   p.parameters = {metrics_samples_param()};
-  p.nodes = {load_node(), attack_node("load"),
-             {.name = "distance",
-              .inputs = {"load", "attack"},
-              .scope = engine::kNone,
-              .params = {"metrics."},
-              .run = engine::typed([](const NodeContext& c, const NodeInputs& in) {
-                return attacked_distance(in.get<Dataset>("load").mesh, in.get<attacks::AttackResult>("attack"), c.params);
-              }),
-              .cost = 2.0}};
+  p.nodes = {load_node(), attack_node("load"), distance_node()};
   p.result_inputs = {"load", "attack", "distance"};
   p.columns = {"rms_diag", "hausdorff_diag", "vertices_in", "vertices_out", "faces_in", "faces_out"};
   p.row = [](const NodeContext&, const NodeInputs& in) {

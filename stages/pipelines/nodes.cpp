@@ -1,5 +1,6 @@
 #include "pipelines/nodes.hpp"
 
+#include "engine/runner.hpp"
 #include "pipelines/attack_schema.hpp"
 
 namespace umbi::app {
@@ -23,6 +24,17 @@ engine::NodeDecl attack_node(const std::string& input) {
             const Mesh& m = input == "load" ? in.get<Dataset>(input).mesh : in.get<Mesh>(input);
             return attacks::apply_attack(m, to_attack_options(*c.attack), c.attack_seed);
           })};
+}
+
+engine::NodeDecl distance_node() {
+  return {.name = "distance",
+          .inputs = {"load", "attack"},
+          .scope = engine::kNone,
+          .params = {"metrics."},
+          .run = engine::typed([](const NodeContext& c, const NodeInputs& in) {
+            return attacked_distance(in.get<Dataset>("load").mesh, in.get<attacks::AttackResult>("attack"), c.params);
+          }),
+          .cost = 2.0};
 }
 
 engine::ParamSpec metrics_samples_param() {

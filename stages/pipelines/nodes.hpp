@@ -14,6 +14,8 @@ namespace umbi::app {
 engine::NodeDecl load_node();
 // "attack": the cell's attack applied to the Mesh held by `input` (a Dataset or another Mesh-bearing node).
 engine::NodeDecl attack_node(const std::string& input);
+// "distance": attacked_distance between "load" and "attack" (declares metrics.*).
+engine::NodeDecl distance_node();
 // Parameter `metrics.samples`: minimum number of surface samples per side of the distance.
 engine::ParamSpec metrics_samples_param();
 // Distance between the original and an attacked mesh, measured in the original's frame: an RST attack is

@@ -37,12 +37,24 @@ Shape parse_shape(const std::string& name);
 const char* shape_name(Shape s);
 
 // Triangle mesh of the surface, outward oriented. Regular: sphere-like shapes are the frequency-n
-// geodesic subdivision of the icosahedron (10n²+2 vertices) mapped onto the surface; torus and cylinder a
-// regular (u, v) grid with alternating diagonals; plane a regular grid. Jittered: each vertex moved in the
-// parameter domain by up to `jitter` edge lengths, then mapped back, so it stays exactly on the surface.
+// geodesic subdivision of the icosahedron (10n²+2 vertices, n nearest to `vertices`) mapped onto the surface;
+// torus and cylinder a regular (u, v) grid with near-square cells and alternating diagonals; plane a regular
+// grid. Jittered: each vertex moved in the parameter domain by up to `jitter` edge lengths, then mapped back,
+// so it stays exactly on the surface.
+//  - ellipsoid: the unit geodesic sphere scaled by (a, b, c). Triangles are therefore not uniform (stretched
+//    along the long axis); this is kept on purpose as a genuine "regular" (structured) sampling.
+//  - blob: r(u) = 1 + f_2(u) + f_3(u) + f_4(u), f_l a real spherical harmonic of degree l (harmonic
+//    homogeneous polynomial) with coefficients from Rng(blob_seed), scaled to max |f_l| = 0.15, 0.12, 0.10:
+//    star-shaped (0.63 ≤ r ≤ 1.37), smooth, with both convex and saddle regions.
+//  - jitter: one disk sample per vertex in vertex order from Rng(jitter_seed), in the tangent plane of the
+//    unit sphere (sphere-like) or in (u, v) (grids; boundary vertices slide along the boundary only). Offsets
+//    of vertices around a triangle that would flip are halved until none flips.
+// Throws std::invalid_argument on non-positive sizes, vertices < 4, jitter outside [0, 1), torus R <= r.
 Mesh make_surface(const SurfaceOptions& o);
 
-// Exact differential geometry at (the closest parameter point to) a point p near the surface.
+// Exact differential geometry at (the closest parameter point to) a point p near the surface: closed forms
+// for sphere, cylinder, plane and torus; for ellipsoid and blob the shape operator of the implicit function
+// (Hessian projected on the tangent plane over |∇F|), with analytic derivatives (exact to rounding).
 struct Curvature {
   double kmin = 0, kmax = 0;        // principal curvatures, kmin <= kmax, sign: positive on convex parts (outward normal)
   Vec3 dmin, dmax;                  // unit principal directions (of kmin, kmax); arbitrary at umbilics
@@ -52,7 +64,9 @@ struct Curvature {
 };
 Curvature exact_curvature(const SurfaceOptions& o, const Vec3& p);
 
-// The closest point of the (infinite-resolution) surface to p, found through the shape's parameterization.
+// The closest point of the (infinite-resolution) surface to p: closed form for sphere, torus, cylinder (z clamped
+// to the tube) and plane (clamped to the patch); ellipsoid by bisection on the Lagrange multiplier, blob by
+// Newton on the Lagrange system, both to rounding (≤ 1e-14 near the surface).
 Vec3 project_to_surface(const SurfaceOptions& o, const Vec3& p);
 
 // Umbilics of a triaxial ellipsoid a > b > c: y = 0, x = ±a√((a²−b²)/(a²−c²)), z = ±c√((b²−c²)/(a²−c²)),

@@ -1,6 +1,7 @@
 // The umbibatch binary end to end: exit codes, config errors, and resume after kill -9.
 #include "engine/csv.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>

@@ -1,0 +1,118 @@
+#include "pipelines/umbilic_nodes.hpp"
+
+#include <cmath>
+
+namespace umbi::app {
+
+using engine::Kind;
+using engine::NodeContext;
+using engine::NodeInputs;
+using engine::ParamSpec;
+
+std::vector<ParamSpec> umbilic_params() {
+  const umbilics::UmbilicsOptions d;
+  return {
+      {"curvature.scales", Kind::number_list, curvature::CurvatureOptions::default_scales(),
+       "radii of the normal-cycle ball, % of the bounding-box diagonal (default: t*2^i*0.01, i=1..5, t=1,10,100)", 1e-6, 100.0, {}},
+      {"filter.steps", Kind::integer, static_cast<long long>(d.filter.steps), "tensor filtering steps (eq. 8.16; Fig 8.6 uses 2)", 0.0, 100.0, {}},
+      {"filter.nu", Kind::number, d.filter.nu, "smoothing weight nu of eq. 8.16", 0.0, 10.0, {}},
+      {"umbilics.match", Kind::number, d.select.match_percent,
+       "matching distance between scales and for repeatability, % of the diagonal", 1e-6, 100.0, {}},
+      {"umbilics.min_score", Kind::integer, static_cast<long long>(d.select.min_score), "minimum multi-scale score kept", 1.0, 1000.0, {}},
+      {"umbilics.score_slack", Kind::integer, static_cast<long long>(d.select.score_slack),
+       "keep scores >= best - slack (the most robust)", 0.0, 1000.0, {}},
+      {"umbilics.nms", Kind::number, d.select.nms_percent, "non-maximum suppression neighbourhood N, % of the diagonal", 0.0, 100.0, {}},
+      {"umbilics.candidate_min_edges", Kind::number, d.select.candidate_min_edges,
+       "smallest scale whose umbilics are candidates, in mean edge lengths", 0.0, 1000.0, {}},
+      {"umbilics.candidate_max", Kind::number, std::min(d.select.candidate_max_percent, 100.0),
+       "largest scale whose umbilics are candidates, % of the diagonal", 0.0, 100.0, {}},
+      {"umbilics.refine_edges", Kind::number, d.select.refine_edges,
+       "radius of the final sub-vertex polynomial fit, mean edge lengths (0 = off)", 0.0, 100.0, {}},
+  };
+}
+
+curvature::FilterOptions filter_options(const engine::ParamSet& p) {
+  curvature::FilterOptions o;
+  o.steps = static_cast<int>(p.integer("filter.steps"));
+  o.nu = p.number("filter.nu");
+  return o;
+}
+
+umbilics::SelectOptions select_options(const engine::ParamSet& p) {
+  umbilics::SelectOptions o;
+  o.match_percent = p.number("umbilics.match");
+  o.min_score = static_cast<int>(p.integer("umbilics.min_score"));
+  o.score_slack = static_cast<int>(p.integer("umbilics.score_slack"));
+  o.nms_percent = p.number("umbilics.nms");
+  o.candidate_min_edges = p.number("umbilics.candidate_min_edges");
+  o.refine_edges = p.number("umbilics.refine_edges");
+  o.candidate_max_percent = p.number("umbilics.candidate_max");
+  return o;
+}
+
+umbilics::UmbilicsOptions umbilic_options(const engine::ParamSet& p) {
+  umbilics::UmbilicsOptions o;
+  o.curvature.scales_percent = p.list("curvature.scales");
+  o.filter = filter_options(p);
+  o.select = select_options(p);
+  return o;
+}
+
+PreparedMesh prepare_mesh(const Mesh& m) {
+  PreparedMesh p;
+  p.mesh = std::make_shared<const Mesh>(m);
+  p.topology = std::make_shared<const Topology>(Topology::build(*p.mesh));
+  p.euler = summarize_topology(*p.mesh, *p.topology).euler_characteristic;
+  p.estimator = std::make_shared<const curvature::MultiScaleEstimator>(*p.mesh, *p.topology);
+  p.diagonal = p.estimator->diagonal();
+  return p;
+}
+
+double SelectedUmbilics::max_abs_residual() const {
+  double r = 0;
+  for (const auto& s : scales) r = std::max(r, std::abs(s.residual));
+  return r;
+}
+
+std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std::string& input, unsigned scope,
+                                            std::function<const Mesh&(const NodeInputs&)> mesh_of) {
+  const std::string prep = prefix + "prep", scale = prefix + "scale", select = prefix + "select";
+  return {
+      {.name = prep,
+       .inputs = {input},
+       .scope = engine::kNone,
+       .run = engine::typed([mesh_of](const NodeContext&, const NodeInputs& in) { return prepare_mesh(mesh_of(in)); }),
+       .cost = 2.0},
+      // One node per (mesh, scale), as §8.2.4's scales are independent given the shared hierarchy.
+      {.name = scale,
+       .inputs = {prep},
+       .scope = engine::kNone,
+       .params = {"curvature.scales", "filter."},
+       .replicas = [](const engine::ParamSet& p) { return static_cast<int>(p.list("curvature.scales").size()); },
+       .run = engine::typed([prep](const NodeContext& c, const NodeInputs& in) {
+         const auto& pm = in.get<PreparedMesh>(prep);
+         const double pct = c.params.list("curvature.scales")[static_cast<std::size_t>(c.replica)];
+         curvature::CurvatureField f = pm.estimator->at_radius(pct / 100.0 * pm.diagonal);
+         const auto fo = filter_options(c.params);
+         if (fo.steps > 0) f = curvature::filter(*pm.mesh, *pm.topology, f, fo);
+         auto s = umbilics::detect_at_scale(*pm.mesh, *pm.topology, f, umbilics::DetectOptions{}, pm.euler);
+         s.radius_percent = pct;
+         return s;
+       }),
+       .cost = 3.0},
+      {.name = select,
+       .inputs = {prep, scale},
+       .scope = engine::kNone,
+       .params = {"umbilics."},
+       .run = engine::typed([prep, scale](const NodeContext& c, const NodeInputs& in) {
+         const auto& pm = in.get<PreparedMesh>(prep);
+         SelectedUmbilics r;
+         for (const auto* s : in.all<umbilics::ScaleUmbilics>(scale)) r.scales.push_back(*s);
+         r.selected = umbilics::select_robust(*pm.mesh, r.scales, select_options(c.params));
+         r.diagonal = pm.diagonal;
+         return r;
+       })},
+  };
+}
+
+}  // namespace umbi::app

@@ -1,0 +1,45 @@
+#pragma once
+// The robust-umbilics chain of §8.2 as task-graph nodes: prepare (topology + neighbourhood hierarchy, once per
+// mesh) → one node per curvature scale (eq. 8.4 → filter 8.16 → detection 8.6–8.14) → multi-scale selection.
+// Declared once here and instantiated for the original and the attacked mesh (and, later, the detector).
+#include "curvature/curvature.hpp"
+#include "engine/pipeline.hpp"
+#include "umbilics/umbilics.hpp"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace umbi::app {
+
+// The parameters of the chain (curvature.scales, filter.steps, filter.nu, umbilics.*), with defaults.
+std::vector<engine::ParamSpec> umbilic_params();
+// The stage options from a parameter set holding umbilic_params() (each reads only its own group).
+umbilics::UmbilicsOptions umbilic_options(const engine::ParamSet& p);
+curvature::FilterOptions filter_options(const engine::ParamSet& p);  // filter.*
+umbilics::SelectOptions select_options(const engine::ParamSet& p);   // umbilics.*
+
+// Per-mesh state shared by the scale nodes.
+struct PreparedMesh {
+  std::shared_ptr<const Mesh> mesh;
+  std::shared_ptr<const Topology> topology;
+  std::shared_ptr<const curvature::MultiScaleEstimator> estimator;
+  long euler = 0;
+  double diagonal = 0;
+};
+PreparedMesh prepare_mesh(const Mesh& m);
+
+struct SelectedUmbilics {
+  std::vector<umbilics::ScaleUmbilics> scales;
+  std::vector<umbilics::Umbilic> selected;
+  double diagonal = 0;
+  double max_abs_residual() const;
+};
+
+// Nodes "<prefix>prep", "<prefix>scale" (replicated per scale) and "<prefix>select". `mesh_of` extracts the
+// mesh from the input node's artefact.
+std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std::string& input, unsigned scope,
+                                            std::function<const Mesh&(const engine::NodeInputs&)> mesh_of);
+
+}  // namespace umbi::app
