@@ -1,5 +1,16 @@
 #pragma once
 // Normal-cycle curvature tensor (chapter §8.2.2, eq. 8.4), at several scales, and its filtering (eq. 8.16).
+//
+// eq. 8.4 is evaluated exactly, with no approximation to state: B is the part of the mesh inside the closed
+// ball of radius r centred on the vertex (every component of the mesh the ball reaches, not only the one through
+// the vertex); |e ∩ B| comes from segment–sphere clipping and |B| from clipping each triangle by the disk in
+// which the ball meets its plane (closed form). Only rounding separates the fast estimator from the naive
+// per-element sum (≤ 1e-13 relative in the tests and on bunny00; the contract is 1e-9).
+//
+// A property of eq. 8.4 itself, not of this implementation: T' sums ē ēᵀ in world coordinates, so edges far
+// from v, whose tangent planes are tilted by up to r/R, leak part of their weight into the normal direction.
+// On a sphere of radius R this lowers both principal curvatures by ≈ r²/(4R²) (−0.75 % at r = 5 % of the
+// diagonal, R = 1) — measured, and within the bounds.
 #include "mesh/mesh.hpp"
 #include "mesh/topology.hpp"
 
@@ -15,10 +26,22 @@ struct CurvatureOptions {
   static std::vector<double> default_scales();
 };
 
+// Absolute radii (mesh units) of the scales in % of the bounding-box diagonal `diagonal`, in the given order.
+std::vector<double> absolute_radii(const CurvatureOptions& o, double diagonal);
+
 // Per-vertex result at one scale.
+//
+// `tensor` is T'(v) of eq. 8.4 exactly as computed, in world coordinates: (1/|B|) Σ_e β(e)|e∩B| ē ēᵀ.
+// Its eigenvectors are SWAPPED with respect to the curvatures they carry (an edge bends the surface across
+// itself): the eigenvector of its largest tangential eigenvalue is dmin and that eigenvalue is κmax; the
+// eigenvector of the smallest tangential eigenvalue is dmax with eigenvalue κmin; the third eigenvalue is ≈ 0
+// with eigenvector ≈ normal. So T' ≈ κmax·dmin dminᵀ + κmin·dmax dmaxᵀ, which is how filter() rebuilds it.
+// Frame: (dmax, dmin, normal) is right-handed, dmin = normal × dmax.
+// A vertex no face references has |B| = 0: zero tensor, zero curvatures, frame = world axes.
 struct CurvatureField {
   double radius = 0;                    // absolute radius of B (mesh units)
-  std::vector<Eigen::Matrix3d> tensor;  // T'(v), eq. 8.4 (symmetric 3×3)
+  std::vector<Eigen::Matrix3d> tensor;  // T'(v), eq. 8.4 (symmetric 3×3), see above for its eigenvectors
+  std::vector<double> area;             // |B|: area of the mesh inside the ball (exact clipping), mesh units²
   std::vector<double> kmin, kmax;       // principal curvatures, kmin <= kmax, positive on convex parts
   std::vector<Vec3> dmin, dmax;         // unit principal directions
   std::vector<Vec3> normal;             // unit normal, oriented like the area-weighted face normal
@@ -26,21 +49,60 @@ struct CurvatureField {
   double mean(std::size_t v) const { return 0.5 * (kmin[v] + kmax[v]); }
 };
 
-// Curvature index of Fig 8.2: 1/2 − (1/π)·atan((κmin + κmax)/(κmax − κmin)), in [0, 1].
+// Curvature index of Fig 8.2: 1/2 − (1/π)·atan((κmin + κmax)/(κmax − κmin)), in [0, 1]: 0 at convex umbilics,
+// 1/4 on convex cylinders, 1/2 on minimal saddles and flats, 1 at concave umbilics.
 double curvature_index(double kmin, double kmax);
 
-// eq. 8.4 at one absolute radius, for every vertex.
+// eq. 8.4 at one absolute radius (mesh units, > 0), for every vertex. One-shot: builds a MultiScaleEstimator;
+// throws std::invalid_argument on a non-positive radius or on a mesh with out-of-range indices or non-finite
+// coordinates.
 CurvatureField estimate(const Mesh& m, const Topology& t, double radius);
+
+// ---- Building blocks (shared with the naive reference in bench/curvature and the tests) ----
+
+// |e ∩ B| / |e| for the segment a→b and the closed ball (centre c, radius r): exact, in [0, 1].
+double segment_ball_fraction(const Vec3& a, const Vec3& b, const Vec3& c, double r);
+// Area of triangle (p0, p1, p2) ∩ ball(c, r), exact: the ball cuts the triangle's plane in a disk of radius
+// sqrt(r² − d²) and the area of triangle ∩ disk is the sum over the triangle's edges of the signed area of
+// (disk centre, edge) ∩ disk (a triangle part where the edge is inside, circular sectors where it is outside).
+double triangle_ball_area(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& c, double r);
+// The eq. 8.4 contribution of a whole interior edge a→b with signed dihedral angle beta: β|e| ē ēᵀ.
+Eigen::Matrix3d edge_tensor(const Vec3& a, const Vec3& b, double beta);
+
+// Principal frame of one tensor T' (see CurvatureField). nref is the reference normal (area-weighted face
+// normal of the 1-ring): the normal is the eigenvector closest to it, not the one of smallest |eigenvalue|,
+// which fails on developable regions where the zero principal curvature competes with it. When other
+// eigenvalues lie within kNormalDegeneracy·max|λ| of the chosen one their eigenvectors are not separable, and
+// the normal is nref projected onto that whole eigenspace; the principal pair then comes from T' restricted to
+// the plane orthogonal to the normal.
+struct PrincipalFrame {
+  double kmin = 0, kmax = 0;
+  Vec3 dmin{0, 1, 0}, dmax{1, 0, 0}, normal{0, 0, 1};
+};
+inline constexpr double kNormalDegeneracy = 0.05;
+PrincipalFrame principal_frame(const Eigen::Matrix3d& T, const Vec3& nref);
+// Fills kmin/kmax/dmin/dmax/normal of f from f.tensor (principal_frame per vertex, nref = vertex_normals).
+void analyse(CurvatureField& f, const std::vector<Vec3>& nref);
 
 // Reusable multi-scale estimator: the neighbourhood structure is built once per mesh and each scale is
 // then one call (each scale is its own task-graph node in the engine).
+//
+// Structure: a bounding-volume hierarchy over the triangles (leaves of 4), each interior edge with β ≠ 0 owned by
+// one of its faces, every node carrying Σ area and Σ β|e| ē ēᵀ of what it holds. A node entirely inside the ball
+// adds its sums, one entirely outside is skipped, and only triangles and edges cut by the sphere are clipped.
+// Vertices are processed in Morton order, in clusters of 8 that share the traversal of the upper levels.
+// Each vertex's sum runs in an order fixed by the mesh: same bits whatever the thread count.
+// Cost on bunny00 (37.7k vertices): see bench/curvature (all 15 scales in seconds; naive: minutes).
+// The estimator copies what it needs: the mesh and topology may be destroyed after construction.
 class MultiScaleEstimator {
  public:
   MultiScaleEstimator(const Mesh& m, const Topology& t);
   ~MultiScaleEstimator();
   MultiScaleEstimator(const MultiScaleEstimator&) = delete;
   MultiScaleEstimator& operator=(const MultiScaleEstimator&) = delete;
-  CurvatureField at_radius(double radius) const;  // thread-safe
+  CurvatureField at_radius(double radius) const;  // thread-safe; radius in mesh units, > 0
+  // One scale given in % of the bounding-box diagonal.
+  CurvatureField at_percent(double percent) const { return at_radius(percent * 0.01 * diagonal()); }
   double diagonal() const;
 
  private:
@@ -49,11 +111,15 @@ class MultiScaleEstimator {
 };
 
 struct FilterOptions {
-  int steps = 2;      // Fig 8.6 uses two steps
-  double nu = 0.5;    // ν of eq. 8.16
+  int steps = 2;      // number of smoothing passes (normals, then directions); Fig 8.6 uses two; 0 = identity
+  double nu = 0.5;    // ν of eq. 8.16 (dimensionless weight of the 1-ring average against the vertex itself)
 };
-// eq. 8.16: smooth normals over the 1-ring (weights w_ij = distance ratios), then the principal directions the
-// same way, then rebuild the tensor from the smoothed frame and the original principal curvatures.
+// eq. 8.16, `steps` times: (1) n_i := normalize(n_i + ν Σ_j w_ij n_j) over the 1-ring, w_ij = |q_j − q_i| /
+// Σ_k |q_k − q_i| (the chapter's distance ratios); (2) the principal directions of the current tensor in the
+// smoothed tangent planes; (3) the same filter on dmax (neighbours' axes sign-aligned first, result projected on
+// the tangent plane), dmin = n × dmax; (4) T' := κmax dmin dminᵀ + κmin dmax dmaxᵀ with the ORIGINAL κ (the
+// filter moves frames, not curvatures). steps = 0 returns the input unchanged. Jacobi updates (each pass reads
+// the previous one only), so the result does not depend on the thread count.
 CurvatureField filter(const Mesh& m, const Topology& t, const CurvatureField& in, const FilterOptions& o);
 
 }  // namespace umbi::curvature

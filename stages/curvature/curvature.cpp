@@ -1,0 +1,721 @@
+// Normal-cycle curvature tensor, eq. 8.4, with exact clipping of edges and triangles by the ball B.
+//
+// Speed: one bounding-volume hierarchy per mesh over the triangles; every interior edge with β ≠ 0 is owned by
+// one of its two faces, so a node's precomputed sums (Σ β|e| ē ēᵀ of the edges it owns and Σ area of its
+// triangles) cover both halves of eq. 8.4 in a single traversal. A node entirely inside the ball adds its sums,
+// one entirely outside is skipped, and only the triangles and edges actually cut by the sphere are clipped.
+// The hierarchy does not depend on the radius, so it is built once and serves every scale (§8.2.4). Vertices
+// are taken in Morton order, in clusters of kClusterSize that share the upper levels of the traversal.
+//
+// Measured on bunny00 (loaded 2-core machine, process CPU): ~13 s for all 15 scales, 2/3 of it in the 8–32 %
+// scales, where ~900 triangles per vertex are cut by the sphere; about half the time is the exact clipping
+// of those, the rest the leaves along the sphere. Tried and found neutral (±5 %): leaves of 2 or 8, clusters of
+// 1/4/16 vertices.
+#include "curvature/curvature.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace umbi::curvature {
+
+std::vector<double> CurvatureOptions::default_scales() {
+  // s(t)_i = t·2^i·s0, s0 = 0.01 % of the diagonal, i = 1..5, t ∈ {1, 10, 100} (§8.2.4).
+  std::vector<double> s;
+  for (double t : {1.0, 10.0, 100.0})
+    for (int i = 1; i <= 5; ++i) s.push_back(t * std::ldexp(1.0, i) * 0.01);
+  std::sort(s.begin(), s.end());
+  return s;
+}
+
+std::vector<double> absolute_radii(const CurvatureOptions& o, double diagonal) {
+  std::vector<double> r;
+  r.reserve(o.scales_percent.size());
+  for (double p : o.scales_percent) {
+    if (!(p > 0) || !std::isfinite(p))
+      throw std::invalid_argument("curvature: scale " + std::to_string(p) + " % is not a positive number");
+    r.push_back(p * 0.01 * diagonal);
+  }
+  return r;
+}
+
+double curvature_index(double kmin, double kmax) {
+  // atan2 with a non-negative second argument is atan(y/x) where x > 0, ±π/2 at umbilics (x = 0) and 0 for
+  // the flat umbilic 0/0, whose index is then 1/2 (neither elliptic nor hyperbolic).
+  const double pi = 3.14159265358979323846;
+  return 0.5 - std::atan2(kmin + kmax, std::max(0.0, kmax - kmin)) / pi;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Exact clipping primitives.
+
+double segment_ball_fraction(const Vec3& a, const Vec3& b, const Vec3& c, double r) {
+  // |a + t(b − a) − c|² = r²: t² A + 2 t B + C = 0; the segment part inside is [t0, t1] ∩ [0, 1].
+  const Vec3 d = b - a, f = a - c;
+  const double A = d.squaredNorm(), B = f.dot(d), C = f.squaredNorm() - r * r;
+  if (A <= 0) return 0.0;
+  const double disc = B * B - A * C;
+  if (disc <= 0) return 0.0;
+  const double s = std::sqrt(disc);
+  const double t0 = std::max(0.0, (-B - s) / A), t1 = std::min(1.0, (-B + s) / A);
+  return t1 > t0 ? t1 - t0 : 0.0;
+}
+
+namespace {
+
+// Signed area of disk(0, ρ) ∩ triangle(0, a, b), all in the plane with unit normal n (positive when a→b turns
+// counter-clockwise about n). The segment is split at the circle: inside pieces contribute the triangle
+// (0, q0, q1), outside pieces the circular sector between their end rays.
+inline double wedge_disk_area(const Vec3& a, const Vec3& b, const Vec3& n, double rho2) {
+  auto sector = [&](const Vec3& u, const Vec3& v) { return 0.5 * rho2 * std::atan2(n.dot(u.cross(v)), u.dot(v)); };
+  const Vec3 d = b - a;
+  const double A = d.squaredNorm();
+  if (A <= 0) return 0.0;
+  const double B = a.dot(d), C = a.squaredNorm() - rho2;
+  const double disc = B * B - A * C;
+  if (disc <= 0) return sector(a, b);
+  const double s = std::sqrt(disc);
+  const double t0 = (-B - s) / A, t1 = (-B + s) / A;
+  if (t1 <= 0 || t0 >= 1) return sector(a, b);
+  const double u0 = std::max(t0, 0.0), u1 = std::min(t1, 1.0);
+  const Vec3 q0 = a + u0 * d, q1 = a + u1 * d;
+  double area = 0.5 * n.dot(q0.cross(q1));
+  if (u0 > 0) area += sector(a, q0);
+  if (u1 < 1) area += sector(q1, b);
+  return area;
+}
+
+// Triangle ∩ ball with the unit normal n of the triangle given (precomputed by the hierarchy).
+inline double triangle_ball_area_n(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& n, const Vec3& c,
+                                   double r) {
+  const double h = n.dot(c - p0);
+  const double rho2 = r * r - h * h;
+  if (rho2 <= 0) return 0.0;
+  const Vec3 p = c - h * n;  // centre of the disk in the triangle's plane
+  const Vec3 a = p0 - p, b = p1 - p, e = p2 - p;
+  const double area = wedge_disk_area(a, b, n, rho2) + wedge_disk_area(b, e, n, rho2) + wedge_disk_area(e, a, n, rho2);
+  return std::max(0.0, area);
+}
+
+}  // namespace
+
+double triangle_ball_area(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& c, double r) {
+  const Vec3 cr = (p1 - p0).cross(p2 - p0);
+  const double l = cr.norm();
+  if (!(l > 0)) return 0.0;
+  return triangle_ball_area_n(p0, p1, p2, cr / l, c, r);
+}
+
+Eigen::Matrix3d edge_tensor(const Vec3& a, const Vec3& b, double beta) {
+  // β|e| ē ēᵀ = (β/|e|) (b − a)(b − a)ᵀ.
+  const Vec3 d = b - a;
+  const double l = d.norm();
+  if (!(l > 0)) return Eigen::Matrix3d::Zero();
+  return (beta / l) * (d * d.transpose());
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Principal frame.
+
+PrincipalFrame principal_frame(const Eigen::Matrix3d& T, const Vec3& nref_in) {
+  PrincipalFrame out;
+  Vec3 nref = nref_in;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(T);
+  const Eigen::Vector3d lam = es.eigenvalues();  // ascending
+  const Eigen::Matrix3d E = es.eigenvectors();
+  if (!(nref.squaredNorm() > 0)) nref = E.col(0);  // no reference: fall back to any eigenvector
+  nref.normalize();
+  int k = 0;
+  for (int j = 1; j < 3; ++j)
+    if (std::abs(E.col(j).dot(nref)) > std::abs(E.col(k).dot(nref))) k = j;
+  const double scale = lam.cwiseAbs().maxCoeff();
+  Vec3 n = Vec3::Zero();
+  int members = 0;
+  for (int j = 0; j < 3; ++j)
+    if (j == k || std::abs(lam[j] - lam[k]) <= kNormalDegeneracy * scale) {
+      n += E.col(j).dot(nref) * E.col(j);
+      ++members;
+    }
+  if (members == 1 || !(n.squaredNorm() > 1e-24)) n = E.col(k);
+  n.normalize();
+  if (n.dot(nref) < 0) n = -n;
+  // Tangent basis (u, w) and the 2×2 restriction of T' to the tangent plane. When the normal is an eigenvector
+  // these are exactly T's other two eigenpairs; otherwise the restriction is the tangential part of T'.
+  Vec3 u = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY());
+  u = (u - u.dot(n) * n).normalized();
+  const Vec3 w = n.cross(u);
+  const double a = u.dot(T * u), b = u.dot(T * w), c = w.dot(T * w);
+  // Eigen-decomposition of [[a, b], [b, c]] in closed form.
+  const double mid = 0.5 * (a + c), half = std::hypot(0.5 * (a - c), b);
+  const double lhi = mid + half, llo = mid - half;
+  // Eigenvector of lhi: angle θ with tan 2θ = 2b / (a − c).
+  const double theta = 0.5 * std::atan2(2.0 * b, a - c);
+  const Vec3 ehi = std::cos(theta) * u + std::sin(theta) * w;  // eigenvector of the larger eigenvalue
+  // Larger eigenvalue ↔ κmax but its eigenvector is the direction of MINIMUM curvature (see the header).
+  out.kmax = lhi;
+  out.kmin = llo;
+  out.dmin = ehi.normalized();
+  out.normal = n;
+  out.dmax = out.dmin.cross(n).normalized();  // so that dmin = n × dmax
+  return out;
+}
+
+void analyse(CurvatureField& f, const std::vector<Vec3>& nref) {
+  const std::size_t nv = f.tensor.size();
+  f.kmin.assign(nv, 0.0);
+  f.kmax.assign(nv, 0.0);
+  f.dmin.assign(nv, Vec3::UnitY());
+  f.dmax.assign(nv, Vec3::UnitX());
+  f.normal.assign(nv, Vec3::UnitZ());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 512), [&](const tbb::blocked_range<std::size_t>& rg) {
+    for (std::size_t v = rg.begin(); v != rg.end(); ++v) {
+      if (!f.area.empty() && !(f.area[v] > 0)) continue;
+      const PrincipalFrame p = principal_frame(f.tensor[v], nref[v]);
+      f.kmin[v] = p.kmin;
+      f.kmax[v] = p.kmax;
+      f.dmin[v] = p.dmin;
+      f.dmax[v] = p.dmax;
+      f.normal[v] = p.normal;
+    }
+  });
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Hierarchy.
+
+namespace {
+
+using Sym = std::array<double, 6>;  // xx, xy, xz, yy, yz, zz
+
+inline Sym to_sym(const Eigen::Matrix3d& M) { return {M(0, 0), M(0, 1), M(0, 2), M(1, 1), M(1, 2), M(2, 2)}; }
+inline void add(Sym& s, const Sym& x) {
+  for (int i = 0; i < 6; ++i) s[i] += x[i];
+}
+inline void add(Sym& s, const Sym& x, double w) {
+  for (int i = 0; i < 6; ++i) s[i] += w * x[i];
+}
+
+// The traversal touches node boxes and triangle corners for every vertex but the sums and edge tensors only
+// where a node or triangle is inside or cut, so hot and cold data live in separate arrays.
+struct NodeBox {
+  float lo[3], hi[3];  // AABB rounded outwards to float: every inside/outside decision stays conservative
+  int first = 0;       // leaf: first triangle; inner: index of the left child (right = first + 1)
+  int count = 0;       // leaf: number of triangles; 0 for inner nodes
+};
+struct NodeSums {
+  Sym tensor{};        // Σ of owned edge tensors below
+  double area = 0;     // Σ of triangle areas below
+};
+struct TriCorners {
+  Vec3 p[3];
+};
+struct TriData {
+  // Fields in order of use: a triangle inside the ball reads the first cache line only.
+  double area = 0;     // full area
+  Sym edges_sum{};     // Σ of the owned edges' full tensors
+  unsigned owned = 0;  // bit k: this triangle owns the edge opposite corner k
+  Vec3 n{0, 0, 0};     // unit normal (zero for a degenerate triangle)
+  Sym edge[3]{};       // full β|e| ē ēᵀ of the owned edge opposite corner k (zero when not owned)
+};
+
+constexpr int kLeafSize = 4;
+constexpr std::size_t kClusterSize = 8;  // vertices sharing one traversal (see at_radius)
+
+#ifdef UMBI_CURV_STATS
+}  // namespace
+std::atomic<long> stat_nodes{0}, stat_tri_clips{0}, stat_inside_nodes{0};
+namespace {
+#define UMBI_STAT(x) stat_##x.fetch_add(1, std::memory_order_relaxed)
+#else
+#define UMBI_STAT(x) (void)0
+#endif
+
+// Area of triangle ∩ ball for a triangle cut by the sphere, walking the boundary of the (convex) intersection:
+// straight pieces along the triangle's edges and one circular arc per exit→entry pair. Same value as the
+// per-edge wedge decomposition of triangle_ball_area (tested to agree) with one atan2 per arc instead of one
+// per outside piece of every edge.
+// frac[j] receives |e ∩ B|/|e| for the edge from corner j to corner j+1 (the crossings are the same parameters
+// as in 3D: |x − c|² = |x − pc|² + h² along the edge).
+inline double cut_triangle_area(const TriCorners& tc, const TriData& td, const Vec3& c, double r, double frac[3]) {
+  const Vec3& n = td.n;
+  const double h = n.dot(c - tc.p[0]);
+  const double rho2 = r * r - h * h;
+  frac[0] = frac[1] = frac[2] = 0.0;
+  if (rho2 <= 0) return 0.0;  // the plane, hence the triangle and its edges, is out of reach
+  const Vec3 pc = c - h * n;
+  const Vec3 a[3] = {tc.p[0] - pc, tc.p[1] - pc, tc.p[2] - pc};
+  bool in[3];
+  for (int k = 0; k < 3; ++k) in[k] = a[k].squaredNorm() <= rho2;
+  // Boundary sequence of the intersection: corners inside, entry and exit points, in triangle order.
+  Vec3 q[9];
+  int kind[9];  // 0 corner, 1 entry, 2 exit
+  int edge_of[9];
+  int nq = 0, crossings = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3& u = a[k];
+    const Vec3& w = a[(k + 1) % 3];
+    if (in[k]) {
+      q[nq] = u;
+      kind[nq] = 0;
+      edge_of[nq++] = k;
+    }
+    if (in[k] && in[(k + 1) % 3]) {
+      frac[k] = 1.0;
+      continue;
+    }
+    const Vec3 d = w - u;
+    const double A = d.squaredNorm(), B = u.dot(d), C = u.squaredNorm() - rho2;
+    const double disc = B * B - A * C;
+    if (in[k] != in[(k + 1) % 3]) {
+      // Exactly one crossing (convexity of the disk).
+      const double s = std::sqrt(std::max(0.0, disc));
+      const double t = std::clamp(in[k] ? (-B + s) / A : (-B - s) / A, 0.0, 1.0);
+      frac[k] = in[k] ? t : 1.0 - t;
+      q[nq] = u + t * d;
+      kind[nq] = in[k] ? 2 : 1;
+      edge_of[nq++] = k;
+      ++crossings;
+    } else if (disc > 0) {
+      const double s = std::sqrt(disc);
+      const double t0 = (-B - s) / A, t1 = (-B + s) / A;
+      if (t0 > 0 && t1 < 1) {
+        frac[k] = t1 - t0;
+        q[nq] = u + t0 * d;
+        kind[nq] = 1;
+        edge_of[nq++] = k;
+        q[nq] = u + t1 * d;
+        kind[nq] = 2;
+        edge_of[nq++] = k;
+        crossings += 2;
+      }
+    }
+  }
+  if (crossings == 0) {
+    if (in[0]) return td.area;  // all corners inside
+    // No corner inside and no crossing: the disk is inside the triangle or disjoint from it.
+    for (int k = 0; k < 3; ++k)
+      if (n.dot(a[k].cross(a[(k + 1) % 3])) < 0) return 0.0;
+    return 3.14159265358979323846 * rho2;
+  }
+  double twice = 0;  // twice the area: triangle parts n·(q_i × q_j), arcs ρ²θ
+  for (int i = 0; i < nq; ++i) {
+    const int j = (i + 1) % nq;
+    if (kind[i] != 2) {
+      twice += n.dot(q[i].cross(q[j]));
+      continue;
+    }
+    // Arc from the exit q_i to the next entry q_j, counter-clockwise about n, inside the triangle.
+    const double sn = n.dot(q[i].cross(q[j])), cs = q[i].dot(q[j]);
+    double theta;
+    if (edge_of[i] == edge_of[j] && kind[j] == 1 && nq == 2) {
+      // The only crossings are two on one edge: the arc is the long one when the disk centre is on the inner
+      // side of that edge, the short one otherwise (decided from the edge, not from a near-zero sine).
+      const double phi = std::atan2(std::abs(sn), cs);
+      const int k = edge_of[i];
+      theta = n.dot(a[k].cross(a[(k + 1) % 3])) > 0 ? 2 * 3.14159265358979323846 - phi : phi;
+    } else {
+      // Exit and entry on different edges: the arc cannot come close to a full turn (a near-zero sine means a
+      // near-zero arc by a corner just outside the disk).
+      theta = std::atan2(sn, cs);
+      if (theta < 0) theta = theta > -1e-9 ? 0.0 : theta + 2 * 3.14159265358979323846;
+    }
+    twice += rho2 * theta;
+  }
+  return std::clamp(0.5 * twice, 0.0, td.area);
+}
+
+// Morton code of a point in the unit cube (21 bits per axis).
+inline std::uint64_t morton(const Vec3& u) {
+  auto spread = [](std::uint64_t x) {
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffull;
+    x = (x | x << 16) & 0x1f0000ff0000ffull;
+    x = (x | x << 8) & 0x100f00f00f00f00full;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
+  };
+  std::uint64_t c[3];
+  for (int i = 0; i < 3; ++i) c[i] = static_cast<std::uint64_t>(std::clamp(u[i], 0.0, 1.0) * 2097151.0);
+  return spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2;
+}
+
+}  // namespace
+
+struct MultiScaleEstimator::Impl {
+  std::vector<Vec3> V;
+  std::vector<Vec3> nref;
+  std::vector<char> referenced;
+  std::vector<int> order;  // vertices in Morton order: consecutive balls reuse the cache
+  std::vector<NodeBox> boxes;
+  std::vector<NodeSums> sums;
+  std::vector<TriCorners> corners;  // in hierarchy order
+  std::vector<TriData> data;
+  double diag = 0;
+
+  void build_hierarchy(std::vector<TriCorners>& tc, std::vector<TriData>& td);
+};
+
+void MultiScaleEstimator::Impl::build_hierarchy(std::vector<TriCorners>& tc, std::vector<TriData>& td) {
+  const int n = static_cast<int>(tc.size());
+  std::vector<int> ord(n);
+  std::iota(ord.begin(), ord.end(), 0);
+  std::vector<Vec3> cent(n);
+  for (int i = 0; i < n; ++i) cent[i] = (tc[i].p[0] + tc[i].p[1] + tc[i].p[2]) / 3.0;
+  struct Job {
+    int node, begin, end;
+  };
+  boxes.clear();
+  boxes.reserve(static_cast<std::size_t>(4 * n / kLeafSize + 4));
+  boxes.emplace_back();
+  std::vector<Job> stack{{0, 0, n}};
+  while (!stack.empty()) {
+    const Job j = stack.back();
+    stack.pop_back();
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300), clo = lo, chi = hi;
+    for (int i = j.begin; i < j.end; ++i) {
+      for (const auto& p : tc[ord[i]].p) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      clo = clo.cwiseMin(cent[ord[i]]);
+      chi = chi.cwiseMax(cent[ord[i]]);
+    }
+    NodeBox& nb = boxes[j.node];
+    for (int a = 0; a < 3; ++a) {
+      nb.lo[a] = std::nextafter(static_cast<float>(lo[a]), -std::numeric_limits<float>::infinity());
+      nb.hi[a] = std::nextafter(static_cast<float>(hi[a]), std::numeric_limits<float>::infinity());
+    }
+    if (j.end - j.begin <= kLeafSize) {
+      nb.first = j.begin;
+      nb.count = j.end - j.begin;
+      continue;
+    }
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const int mid = (j.begin + j.end) / 2;
+    // Ties broken by triangle index: the hierarchy is a function of the mesh only.
+    std::nth_element(ord.begin() + j.begin, ord.begin() + mid, ord.begin() + j.end, [&](int x, int y) {
+      return cent[x][axis] < cent[y][axis] || (cent[x][axis] == cent[y][axis] && x < y);
+    });
+    const int left = static_cast<int>(boxes.size());
+    nb.first = left;
+    nb.count = 0;
+    boxes.emplace_back();  // (nb dangles from here on)
+    boxes.emplace_back();
+    stack.push_back({left + 1, mid, j.end});
+    stack.push_back({left, j.begin, mid});
+  }
+  // Triangles in leaf order; sums bottom-up (children have larger indices than their parent).
+  corners.resize(n);
+  data.resize(n);
+  for (int i = 0; i < n; ++i) {
+    corners[i] = tc[ord[i]];
+    data[i] = td[ord[i]];
+  }
+  sums.assign(boxes.size(), NodeSums{});
+  for (int id = static_cast<int>(boxes.size()) - 1; id >= 0; --id) {
+    const NodeBox& nb = boxes[id];
+    NodeSums& ns = sums[id];
+    if (nb.count > 0) {
+      for (int i = nb.first; i < nb.first + nb.count; ++i) {
+        add(ns.tensor, data[i].edges_sum);
+        ns.area += data[i].area;
+      }
+    } else {
+      add(ns.tensor, sums[nb.first].tensor);
+      add(ns.tensor, sums[nb.first + 1].tensor);
+      ns.area = sums[nb.first].area + sums[nb.first + 1].area;
+    }
+  }
+}
+
+MultiScaleEstimator::MultiScaleEstimator(const Mesh& m, const Topology& t) : impl_(new Impl) {
+  try {
+    if (t.face_edges.size() != m.nf() || t.vv_offset.size() != m.nv() + 1)
+      throw std::invalid_argument("curvature: topology does not belong to this mesh (face or vertex count differs)");
+    for (std::size_t f = 0; f < m.nf(); ++f)
+      for (int k = 0; k < 3; ++k)
+        if (m.F[f][k] < 0 || static_cast<std::size_t>(m.F[f][k]) >= m.nv())
+          throw std::invalid_argument("curvature: face " + std::to_string(f) + " has an out-of-range vertex index");
+    for (std::size_t v = 0; v < m.nv(); ++v)
+      if (!m.V[v].allFinite())
+        throw std::invalid_argument("curvature: vertex " + std::to_string(v) + " has a non-finite coordinate");
+    Impl& I = *impl_;
+    I.V = m.V;
+    I.nref = vertex_normals(m);
+    const BBox bb = bounding_box(m);
+    I.diag = bb.diagonal();
+    I.referenced.assign(m.nv(), 0);
+    for (const auto& f : m.F)
+      for (int k = 0; k < 3; ++k) I.referenced[f[k]] = 1;
+    {
+      std::vector<std::pair<std::uint64_t, int>> key;
+      const Vec3 ext = (bb.hi - bb.lo).cwiseMax(Vec3::Constant(1e-300));
+      for (std::size_t v = 0; v < m.nv(); ++v)
+        if (I.referenced[v]) key.emplace_back(morton((m.V[v] - bb.lo).cwiseQuotient(ext)), static_cast<int>(v));
+      std::sort(key.begin(), key.end());
+      for (const auto& k : key) I.order.push_back(k.second);
+    }
+    std::vector<TriCorners> tc(m.nf());
+    std::vector<TriData> td(m.nf());
+    for (std::size_t f = 0; f < m.nf(); ++f) {
+      for (int k = 0; k < 3; ++k) tc[f].p[k] = m.V[m.F[f][k]];
+      const Vec3 cr = (tc[f].p[1] - tc[f].p[0]).cross(tc[f].p[2] - tc[f].p[0]);
+      const double l = cr.norm();
+      td[f].area = 0.5 * l;
+      td[f].n = l > 0 ? Vec3(cr / l) : Vec3::Zero();
+    }
+    // Each interior edge with β ≠ 0 is owned by its first face; boundary edges contribute nothing (β = 0).
+    for (std::size_t e = 0; e < t.num_edges(); ++e) {
+      if (t.is_boundary_edge(e)) continue;
+      const double beta = signed_dihedral_angle(m, t, e);
+      if (beta == 0.0) continue;
+      const int f = t.edge_faces[e][0];
+      int k = 0;
+      while (k < 3 && t.face_edges[f][k] != static_cast<int>(e)) ++k;
+      if (k == 3) continue;  // cannot happen: edge_faces and face_edges come from the same half-edges
+      td[f].edge[k] = to_sym(edge_tensor(m.V[t.edges[e][0]], m.V[t.edges[e][1]], beta));
+      td[f].owned |= 1u << k;
+    }
+    for (auto& d : td)
+      for (int k = 0; k < 3; ++k)
+        if (d.owned & (1u << k)) add(d.edges_sum, d.edge[k]);
+    if (!tc.empty()) I.build_hierarchy(tc, td);
+  } catch (...) {
+    delete impl_;
+    throw;
+  }
+}
+
+MultiScaleEstimator::~MultiScaleEstimator() { delete impl_; }
+
+double MultiScaleEstimator::diagonal() const { return impl_->diag; }
+
+CurvatureField MultiScaleEstimator::at_radius(double radius) const {
+  if (!(radius > 0) || !std::isfinite(radius))
+    throw std::invalid_argument("curvature: radius " + std::to_string(radius) + " is not a positive number");
+  const Impl& I = *impl_;
+  const std::size_t nv = I.V.size();
+  CurvatureField out;
+  out.radius = radius;
+  out.tensor.assign(nv, Eigen::Matrix3d::Zero());
+  out.area.assign(nv, 0.0);
+  const double r2 = radius * radius;
+  const std::size_t nvert = I.order.size();
+  const std::size_t nclusters = (nvert + kClusterSize - 1) / kClusterSize;
+  // Clusters of kClusterSize consecutive vertices in Morton order share one traversal of the hierarchy
+  // (dual-tree): a node inside the balls of all of them (farthest point from the cluster centre + cluster
+  // radius ≤ r) adds its sums once for the cluster, a node outside all of them is skipped once, and only the
+  // leaves in between are examined per vertex. The clusters are fixed by the mesh and each vertex sums in a
+  // fixed order, so the thread count and chunking change no bit.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, I.boxes.empty() ? 0 : nclusters, 4),
+                    [&](const tbb::blocked_range<std::size_t>& rg) {
+    std::vector<int> stack, leaves;
+    stack.reserve(128);
+    for (std::size_t g = rg.begin(); g != rg.end(); ++g) {
+      const std::size_t q0 = g * kClusterSize, q1 = std::min(nvert, q0 + kClusterSize);
+      Vec3 lo = I.V[I.order[q0]], hi = lo;
+      for (std::size_t q = q0 + 1; q < q1; ++q) {
+        lo = lo.cwiseMin(I.V[I.order[q]]);
+        hi = hi.cwiseMax(I.V[I.order[q]]);
+      }
+      const Vec3 cc = 0.5 * (lo + hi);
+      double rc = 0;
+      for (std::size_t q = q0; q < q1; ++q) rc = std::max(rc, (I.V[I.order[q]] - cc).norm());
+      rc = rc * (1 + 1e-12) + 1e-15 * radius;  // conservative against rounding
+      const double rout2 = (radius + rc) * (radius + rc);
+      const double rin = radius - rc, rin2 = rin > 0 ? rin * rin : -1.0;
+      // Shared part.
+      Sym Ts{};
+      double As = 0;
+      leaves.clear();
+      stack.clear();
+      stack.push_back(0);
+      while (!stack.empty()) {
+        const int id = stack.back();
+        stack.pop_back();
+        const NodeBox& nb = I.boxes[id];
+        UMBI_STAT(nodes);
+        double dmin2 = 0, dmax2 = 0;
+        for (int i = 0; i < 3; ++i) {
+          const double l = nb.lo[i] - cc[i], h = cc[i] - nb.hi[i];
+          const double o = std::max(std::max(l, h), 0.0);
+          dmin2 += o * o;
+          const double far = std::max(-l, -h);
+          dmax2 += far * far;
+        }
+        if (dmin2 > rout2) continue;
+        if (dmax2 <= rin2) {
+          const NodeSums& ns = I.sums[id];
+          add(Ts, ns.tensor);
+          As += ns.area;
+          UMBI_STAT(inside_nodes);
+          continue;
+        }
+        if (nb.count > 0) {
+          leaves.push_back(id);
+        } else {
+          stack.push_back(nb.first + 1);
+          stack.push_back(nb.first);
+        }
+      }
+      // Per vertex: the ambiguous leaves.
+      for (std::size_t q = q0; q < q1; ++q) {
+        const int v = I.order[q];
+        const Vec3 c = I.V[v];
+        Sym T = Ts;
+        double area = As;
+        for (const int id : leaves) {
+          const NodeBox& nb = I.boxes[id];
+          double dmin2 = 0, dmax2 = 0;
+          for (int i = 0; i < 3; ++i) {
+            const double l = nb.lo[i] - c[i], h = c[i] - nb.hi[i];
+            const double o = std::max(std::max(l, h), 0.0);
+            dmin2 += o * o;
+            const double far = std::max(-l, -h);
+            dmax2 += far * far;
+          }
+          if (dmin2 > r2) continue;
+          if (dmax2 <= r2) {
+            const NodeSums& ns = I.sums[id];
+            add(T, ns.tensor);
+            area += ns.area;
+            continue;
+          }
+          for (int i = nb.first; i < nb.first + nb.count; ++i) {
+            const TriCorners& tc = I.corners[i];
+            const Vec3 d0 = tc.p[0] - c, d1 = tc.p[1] - c, d2 = tc.p[2] - c;
+            const bool in0 = d0.squaredNorm() <= r2, in1 = d1.squaredNorm() <= r2, in2 = d2.squaredNorm() <= r2;
+            if (in0 && in1 && in2) {  // convex: the whole triangle and its edges are inside
+              const TriData& td = I.data[i];
+              add(T, td.edges_sum);
+              area += td.area;
+              continue;
+            }
+            if (!(in0 || in1 || in2)) {
+              // Quick rejection on the triangle's own box.
+              double tmin2 = 0;
+              for (int a = 0; a < 3; ++a) {
+                const double o = std::max({std::min({d0[a], d1[a], d2[a]}), -std::max({d0[a], d1[a], d2[a]}), 0.0});
+                tmin2 += o * o;
+              }
+              if (tmin2 > r2) continue;
+            }
+            UMBI_STAT(tri_clips);
+            const TriData& td = I.data[i];
+            if (td.area > 0) {
+              double frac[3];
+              area += cut_triangle_area(tc, td, c, radius, frac);
+              // The edge opposite corner k runs from corner k+1 to corner k+2: crossing index (k+1) mod 3.
+              for (int k = 0; k < 3; ++k)
+                if ((td.owned & (1u << k)) && frac[(k + 1) % 3] > 0) add(T, td.edge[k], frac[(k + 1) % 3]);
+            } else if (td.owned) {  // degenerate triangle: no area, but its owned edges still count
+              for (int k = 0; k < 3; ++k)
+                if (td.owned & (1u << k)) {
+                  const double f = segment_ball_fraction(tc.p[(k + 1) % 3], tc.p[(k + 2) % 3], c, radius);
+                  if (f > 0) add(T, td.edge[k], f);
+                }
+            }
+          }
+        }
+        Eigen::Matrix3d M;
+        M << T[0], T[1], T[2], T[1], T[3], T[4], T[2], T[4], T[5];
+        out.area[v] = area;
+        out.tensor[v] = area > 0 ? Eigen::Matrix3d(M / area) : Eigen::Matrix3d::Zero();
+      }
+    }
+  });
+  analyse(out, I.nref);
+  return out;
+}
+
+CurvatureField estimate(const Mesh& m, const Topology& t, double radius) {
+  return MultiScaleEstimator(m, t).at_radius(radius);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Filtering, eq. 8.16.
+
+CurvatureField filter(const Mesh& m, const Topology& t, const CurvatureField& in, const FilterOptions& o) {
+  if (o.steps < 0) throw std::invalid_argument("curvature filter: steps must be >= 0");
+  if (!(o.nu >= 0) || !std::isfinite(o.nu)) throw std::invalid_argument("curvature filter: nu must be >= 0");
+  const std::size_t nv = m.nv();
+  if (in.size() != nv || in.tensor.size() != nv || in.normal.size() != nv)
+    throw std::invalid_argument("curvature filter: field has " + std::to_string(in.size()) + " vertices, mesh " +
+                                std::to_string(nv));
+  if (t.vv_offset.size() != nv + 1) throw std::invalid_argument("curvature filter: topology does not match the mesh");
+  CurvatureField f = in;
+  if (o.steps == 0) return f;
+  // w_ij = |q_j − q_i| / Σ_k |q_k − q_i| over the 1-ring N(q_i) (the chapter's distance ratios).
+  std::vector<double> w(t.vv.size(), 0.0);
+  for (std::size_t i = 0; i < nv; ++i) {
+    double s = 0;
+    for (int k = t.vv_offset[i]; k < t.vv_offset[i + 1]; ++k) s += (m.V[t.vv[k]] - m.V[i]).norm();
+    for (int k = t.vv_offset[i]; k < t.vv_offset[i + 1]; ++k) w[k] = s > 0 ? (m.V[t.vv[k]] - m.V[i]).norm() / s : 0.0;
+  }
+  auto smooth = [&](const std::vector<Vec3>& x, bool is_axis, std::vector<Vec3>& y) {
+    // Directions are axes (±d): align each neighbour with the vertex's own before averaging.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1024), [&](const tbb::blocked_range<std::size_t>& rg) {
+      for (std::size_t i = rg.begin(); i != rg.end(); ++i) {
+        Vec3 s = Vec3::Zero();
+        for (int k = t.vv_offset[i]; k < t.vv_offset[i + 1]; ++k) {
+          const Vec3& xj = x[t.vv[k]];
+          s += w[k] * ((is_axis && xj.dot(x[i]) < 0) ? Vec3(-xj) : xj);
+        }
+        y[i] = x[i] + o.nu * s;
+      }
+    });
+  };
+  std::vector<Vec3> tmp(nv);
+  for (int step = 0; step < o.steps; ++step) {
+    // 1. Normals, eq. 8.16.
+    smooth(f.normal, false, tmp);
+    for (std::size_t i = 0; i < nv; ++i) {
+      const double l = tmp[i].norm();
+      if (l > 0) f.normal[i] = tmp[i] / l;
+    }
+    // 2. Principal directions of the (unchanged) tensor in the smoothed tangent planes: the eigenvector of the
+    //    larger tangential eigenvalue of T' is dmin (see the header).
+    for (std::size_t i = 0; i < nv; ++i) {
+      const Vec3 n = f.normal[i];
+      Vec3 u = f.dmax[i] - f.dmax[i].dot(n) * n;
+      if (!(u.squaredNorm() > 1e-24)) u = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY());
+      u = (u - u.dot(n) * n).normalized();
+      const Vec3 v = n.cross(u);
+      const Eigen::Matrix3d& T = f.tensor[i];
+      const double a = u.dot(T * u), b = u.dot(T * v), c = v.dot(T * v);
+      if (a == c && b == 0) {
+        f.dmax[i] = u;  // tangentially isotropic: keep the previous direction
+        continue;
+      }
+      const double theta = 0.5 * std::atan2(2.0 * b, a - c);
+      const Vec3 ehi = std::cos(theta) * u + std::sin(theta) * v;
+      f.dmax[i] = ehi.cross(n).normalized();
+    }
+    // 3. The same filter on the directions, kept tangent.
+    smooth(f.dmax, true, tmp);
+    for (std::size_t i = 0; i < nv; ++i) {
+      const Vec3 n = f.normal[i];
+      Vec3 d = tmp[i] - tmp[i].dot(n) * n;
+      if (d.squaredNorm() > 1e-24) f.dmax[i] = d.normalized();
+      f.dmin[i] = n.cross(f.dmax[i]);
+    }
+    // 4. Rebuild the tensor from the smoothed frame and the original curvatures (the next step starts from it):
+    //    T' = κmax dmin dminᵀ + κmin dmax dmaxᵀ.
+    for (std::size_t i = 0; i < nv; ++i)
+      f.tensor[i] = f.kmax[i] * f.dmin[i] * f.dmin[i].transpose() + f.kmin[i] * f.dmax[i] * f.dmax[i].transpose();
+  }
+  return f;
+}
+
+}  // namespace umbi::curvature
