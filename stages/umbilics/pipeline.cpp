@@ -1,0 +1,43 @@
+// The estimator-driven one-shot (topology → 15 scales of eq. 8.4 → filter 8.16 → detection) and the
+// curvature-index writer; kept apart from umbilics.cpp so that code needing only detection does not pull
+// in the estimator.
+#include "umbilics/umbilics.hpp"
+
+#include "mesh/ply.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace umbi::umbilics {
+
+UmbilicsResult detect_robust_umbilics(const Mesh& m, const UmbilicsOptions& o) {
+  if (m.empty()) throw std::invalid_argument("umbilics::detect_robust_umbilics: empty mesh");
+  const Topology t = Topology::build(m);
+  const long chi = summarize_topology(m, t).euler_characteristic;
+  const curvature::MultiScaleEstimator est(m, t);
+  const double diag = est.diagonal();
+  const std::vector<double>& sc = o.curvature.scales_percent;
+  UmbilicsResult r;
+  r.scales.resize(sc.size());
+  // One slot per scale: the result of each scale is independent of the others and of the thread count.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sc.size(), 1), [&](const tbb::blocked_range<std::size_t>& br) {
+    for (std::size_t s = br.begin(); s != br.end(); ++s) {
+      curvature::CurvatureField f = est.at_radius(sc[s] / 100.0 * diag);
+      if (o.filter.steps > 0) f = curvature::filter(m, t, f, o.filter);
+      r.scales[s] = detect_at_scale(m, t, f, o.detect, chi);
+      r.scales[s].radius_percent = sc[s];
+    }
+  });
+  r.selected = select_robust(m, r.scales, o.select);
+  return r;
+}
+
+void write_curvature_index_ply(const std::string& path, const Mesh& m, const curvature::CurvatureField& field) {
+  if (field.size() != m.nv())
+    throw std::invalid_argument("umbilics::write_curvature_index_ply: field size does not match the mesh");
+  std::vector<RGB> col(m.nv());
+  for (std::size_t v = 0; v < m.nv(); ++v) col[v] = colormap_diverging(curvature::curvature_index(field.kmin[v], field.kmax[v]));
+  write_ply(path, m, col);
+}
+
+}  // namespace umbi::umbilics

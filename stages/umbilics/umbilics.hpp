@@ -1,0 +1,163 @@
+#pragma once
+// Umbilical points of the curvature tensor field (chapter §8.2.3–8.2.4): per-scale detection and
+// classification (eqs. 8.6–8.14), wedge–trisector cancellation, the Poincaré–Hopf self-check (eq. 8.15),
+// and the multi-scale robustness score with non-maximum suppression that selects the feature points.
+//
+// How a triangle is decided to hold an umbilic. The chapter solves eq. 8.6 in each triangle's own frame.
+// Done literally, the frames of two neighbouring triangles disagree along their shared edge, so a zero that
+// falls on (or very near) an edge is found twice or not at all, and the index sum drifts away from χ. Here
+// the *decision* is topological: each vertex expresses its deviator z = (T11 − T22)/2 + i·T12 in its own
+// tangent frame, every edge carries one turning angle Δ of z (parallel-transported by the discrete
+// Levi-Civita connection of the vertex tangent planes), and a triangle holds an umbilic iff the winding of
+// z around it, (ΣΔ + 2Ω_f)/2π with Ω_f the triangle's holonomy, is ±1. Each edge's Δ is shared with
+// opposite signs by its two triangles and Σ_f Ω_f = 2πχ (discrete Gauss–Bonnet), so on a closed mesh the
+// indices sum to χ exactly (eq. 8.15), whatever the field. The *position* and the gradients a, b, c, d
+// then come from the chapter's construction: the three vertex tensors rotated into the triangle's frame
+// (normal, edge AB), T11 − T22 and T12 interpolated linearly, their common zero solved (eq. 8.6).
+#include "curvature/curvature.hpp"
+#include "mesh/mesh.hpp"
+#include "mesh/topology.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace umbi::umbilics {
+
+struct Umbilic {
+  Vec3 position{Vec3::Zero()};     // point inside the triangle (never exactly a vertex), mesh units
+  int triangle = -1;               // face index
+  Vec3 barycentric{Vec3::Zero()};  // of position w.r.t. F[triangle][0..2], each > 0, summing to 1
+  bool wedge = true;               // true: wedge (index +1/2, one hyperbolic sector); false: trisector (−1/2)
+  double kappa = 0;                // common curvature κ (eq. 8.5): interpolated (T11 + T22)/2 at position
+  double a = 0, b = 0, c = 0, d = 0;  // eqs. 8.7–8.8 in the triangle frame, curvature per mesh unit
+  double delta = 0;                // δ = ad − bc (eq. 8.10)
+  double H = 0;                    // mean curvature (κmin + κmax)/2 of the field, interpolated at position
+  std::vector<double> separatrix_angles;  // radians in [−π/2, π/2) from the triangle's u-axis (edge AB), eq. 8.12
+  int scale = -1;                  // index of the scale it was detected at (-1: not set)
+  int score = 0;                   // number of scales showing the same type within the matching distance
+  double index() const { return wedge ? 0.5 : -0.5; }  // eq. 8.11
+  const char* type_name() const { return wedge ? "wedge" : "trisector"; }
+};
+
+struct DetectOptions {
+  // Cancel wedge–trisector pairs whose triangles share a vertex or an edge (§8.2.3, "Tensor Topology
+  // Simplification"). Cancelling a pair leaves (w − t) unchanged, hence also the Poincaré–Hopf residual.
+  bool simplify = true;
+  // Compute the separatrix directions (roots of eq. 8.12) for every umbilic.
+  bool separatrices = true;
+  // Sub-vertex refinement of the simplified umbilics: the deviator (T11 − T22)/2, T12 of every vertex within
+  // R of the triangle's zero is rotated into the triangle's frame and fitted by least squares with a
+  // quadratic in the tangent coordinates; the fit's zero (Newton from the triangle's) becomes the position,
+  // re-projected onto the mesh (triangle and barycentric updated; a, b, c, d, δ from the fit's gradient).
+  // R = max(refine_edges × mean edge length, refine_ball × ball radius of the field). The per-triangle
+  // linear zero inherits the estimator's vertex-to-vertex scatter; the fit averages it over the disc.
+  // refine_edges = 0 and refine_ball = 0: no refinement (the triangle's zero of eq. 8.6 is kept).
+  double refine_edges = 3.0;        // multiples of the mean edge length
+  double refine_ball = 1.0;         // multiples of CurvatureField::radius
+  double refine_max_percent = 3.0;  // cap on R, % of the bounding-box diagonal (large balls would span the shape)
+};
+
+struct ScaleUmbilics {
+  double radius_percent = 0;       // radius of the estimation ball, % of the bounding-box diagonal
+  std::vector<Umbilic> raw;        // every triangle with winding ±1, sorted by triangle
+  std::vector<Umbilic> simplified; // raw minus the cancelled wedge–trisector pairs, then refined (DetectOptions)
+  std::vector<int> kept;           // simplified[i] comes from raw[kept[i]]
+  int wedges = 0, trisectors = 0;  // counts in `simplified`
+  long euler_characteristic = 0;   // χ the residual is measured against
+  double residual = 0;             // (w − t)/2 − χ of the simplified set (eq. 8.15); 0 expected on closed meshes
+  // Diagnostics. Vertices whose one-ring, projected into the tangent plane of the area-weighted normal, folds
+  // over (corner angles not summing to 2π); they use intrinsic rescaled angles instead. Those where even
+  // that fails (non-manifold fan) are unresolved: the only way the residual can be non-zero on a closed mesh.
+  int folded_vertices = 0;
+  int unresolved_folds = 0;
+  int sign_mismatches = 0;         // umbilics whose δ (triangle frame) disagrees in sign with the winding
+  int clamped = 0;                 // umbilics whose eq. 8.6 zero fell outside the triangle and was clamped in
+  int multiple_windings = 0;       // triangles with winding ±2 (listed twice in raw, same position)
+};
+
+// Detects, classifies and simplifies the umbilics of one curvature field (one scale). The field must have
+// one entry per vertex of m; its kmin/kmax/dmin/dmax/normal are used (not `tensor`), so a filtered field
+// (eq. 8.16) works the same. χ is the Euler characteristic the Poincaré–Hopf residual is measured against.
+ScaleUmbilics detect_at_scale(const Mesh& m, const Topology& t, const curvature::CurvatureField& field,
+                              const DetectOptions& o, long euler_characteristic);
+
+// Real roots u_k = tan θ_k of d·u³ + (c + 2b)·u² + (2a − d)·u − c = 0 (eq. 8.12), returned as the angles
+// θ_k ∈ [−π/2, π/2), ascending. A vanishing leading coefficient (d ≈ 0) contributes the root θ = −π/2
+// (u = ∞). Solved in homogeneous form, so it is well-conditioned near vertical separatrices.
+std::vector<double> separatrix_angles(double a, double b, double c, double d);
+
+// Cancels wedge–trisector pairs whose triangles share a vertex (hence also those sharing an edge).
+// Pairs are taken greedily by increasing distance (ties by triangle index), each umbilic in at most one
+// pair, so the result is deterministic.
+std::vector<Umbilic> cancel_pairs(const Mesh& m, const std::vector<Umbilic>& raw);
+
+struct SelectOptions {
+  // Two umbilics of the same type at two scales are "the same" when closer than this, % of the
+  // bounding-box diagonal (§8.2.4: "the same type of umbilical point at the same position"). The
+  // position of one umbilic drifts by ~1 % of the diagonal across the 15 scales on a 10k-vertex mesh.
+  double match_percent = 2.5;
+  // ... and at least this many mean edge lengths: the drift is set by the sampling on coarse meshes
+  // (~2 edges at 2.5k vertices), so the distance must not fall below the resolution.
+  double match_edges = 2.5;
+  // Keep rule: candidates need score >= max(min_score, best score over the mesh − score_slack), so the
+  // "most robust" are kept whatever the number of scales.
+  int min_score = 8;
+  int score_slack = 6;
+  // Non-maximum suppression radius N, % of the bounding-box diagonal: among kept candidates, one survives
+  // per neighbourhood, the one of largest |mean curvature| (§8.2.4).
+  double nms_percent = 5.0;
+  // Candidates (not voters) are drawn from scales whose ball radius is at least candidate_min_edges mean
+  // edge lengths and at most candidate_max_percent % of the diagonal: below an edge length eq. 8.4 sees
+  // only the 1-ring (its magnitude grows like 1/r and the zero sits ~1 edge off), above a few % the ball
+  // averages the field and drags the zero (∝ r²); all scales still vote in the score.
+  double candidate_min_edges = 1.0;
+  double candidate_max_percent = 5.0;
+  // Final sub-vertex position of each selected umbilic from a local degree-4 polynomial fit of the surface
+  // (height over the umbilic's tangent plane, vertices within refine_edges mean edge lengths): the zero of
+  // the fitted surface's curvature deviator, found by Newton from the detected position. Every scale's
+  // normal-cycle estimate is biased, by discretisation at small radii and by averaging (∝ r²) at large ones,
+  // so no single scale is accurate to better than ~0.2 % of the diagonal at 10k vertices; the fit on the
+  // vertices themselves is. 0 = off (keep the detected position). The fit is discarded if its zero falls
+  // farther than half the fit radius or has the other type.
+  double refine_edges = 6.0;
+};
+
+// Scores every simplified umbilic of every scale (number of scales, its own included, with an umbilic of
+// the same type within match distance) and selects the robust ones (keep rule, then NMS on |H|).
+// Output is sorted by decreasing |H|; each carries its scale and score.
+std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o);
+
+struct UmbilicsOptions {
+  curvature::CurvatureOptions curvature;  // the 15 scales of §8.2.4
+  curvature::FilterOptions filter;        // eq. 8.16, applied at every scale (steps = 0: none)
+  DetectOptions detect;
+  SelectOptions select;
+};
+
+struct UmbilicsResult {
+  std::vector<ScaleUmbilics> scales;  // one per curvature.scales_percent, in that order
+  std::vector<Umbilic> selected;
+};
+
+// One shot: topology, multi-scale estimator, for each scale (in parallel, one slot each) estimate →
+// filter → detect, then select_robust. Deterministic whatever the thread count.
+UmbilicsResult detect_robust_umbilics(const Mesh& m, const UmbilicsOptions& o);
+
+// Fig 8.14: fraction of `original` for which `attacked` holds an umbilic of the same type within
+// match_distance (absolute, mesh units) of map(original.position) (identity when map is empty).
+// Each attacked umbilic is matched at most once (greedy by distance). Returns 1 when original is empty.
+double repeatability(const std::vector<Umbilic>& original, const std::vector<Umbilic>& attacked,
+                     double match_distance, const std::function<Vec3(const Vec3&)>& map_original_to_attacked = {});
+
+// CSV with header x,y,z,triangle,type,index,score,H,kappa,scale,delta,a,b,c,d (full double precision).
+void write_umbilics_csv(const std::string& path, const std::vector<Umbilic>& u);
+// All scales before selection: header radius_percent,simplified,x,y,z,...,scale,... (one row per raw
+// umbilic, at its unrefined position; simplified = 1 when it survived the wedge–trisector cancellation).
+void write_umbilics_raw_csv(const std::string& path, const std::vector<ScaleUmbilics>& scales);
+// Points coloured by type (wedge red, trisector blue), for MeshLab.
+void write_umbilics_ply(const std::string& path, const std::vector<Umbilic>& u);
+// The mesh coloured per vertex by the curvature index of Fig 8.2 (colormap_diverging).
+void write_curvature_index_ply(const std::string& path, const Mesh& m, const curvature::CurvatureField& field);
+
+}  // namespace umbi::umbilics
