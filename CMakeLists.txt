@@ -31,7 +31,9 @@ find_package(CLI11 REQUIRED)
 add_library(umbi_warnings INTERFACE)
 target_compile_options(umbi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter
   # GCC 12 false positives inside libstdc++ (std::variant, std::string), see GCC bugs 105329 / 107138.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>
+  # Designated initializers leave defaulted members out on purpose (NodeDecl{.name = ..., .run = ...}).
+  -Wno-missing-field-initializers)
 if(UMBI_SANITIZE)
   target_compile_options(umbi_warnings INTERFACE -fsanitize=${UMBI_SANITIZE} -fno-omit-frame-pointer)
   target_link_options(umbi_warnings INTERFACE -fsanitize=${UMBI_SANITIZE})

@@ -1,6 +1,8 @@
 #include "cli.hpp"
 
 #include "config.hpp"
+#include "merge.hpp"
+#include "slurm.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -76,6 +78,7 @@ int run_cli(Application& app, int argc, char** argv) {
   validate->add_flag("--params", val_params, "also list the pipeline's parameters with their defaults");
 
   if (app.add_commands) app.add_commands(cli, exit_code, root_flags);
+  add_ops_commands(cli, app, exit_code, root_flags);  // merge, regress, report, slurm
 
   try {
     cli.parse(argc, argv);
@@ -110,6 +113,7 @@ int run_cli(Application& app, int argc, char** argv) {
       rs.config_path = run_config;
       rs.data_roots = data_roots(root_flags, app.default_data_roots);
       const auto sum = run_experiment(x, app.pipelines.at(x.pipeline), rs);
+      write_manifest(sum.output, x, run_config, sets);
       spdlog::info("{}: {} cells, {} ok, {} failed ({} run now, {} resumed); results in {}/cells.csv", x.name, sum.total,
                    sum.ok, sum.failed, sum.ran, sum.skipped, sum.output);
       return sum.failed ? 1 : 0;
@@ -121,6 +125,7 @@ int run_cli(Application& app, int argc, char** argv) {
       std::size_t combos = x.cells.size() / std::max<std::size_t>(1, x.datasets.size() * x.attacks.size());
       if (combos > 1) std::cout << " x " << combos << " parameter combinations";
       std::cout << " = " << x.cells.size() << " cells; output " << x.output << "\n";
+      print_cost_estimate(std::cout, x, app.pipelines.at(x.pipeline), data_roots(root_flags, app.default_data_roots));
       if (val_params)
         for (const auto& sp : x.parameter_specs)
           std::cout << "  param " << sp.name << " = " << format_value(sp.fallback) << "  " << sp.doc << "\n";

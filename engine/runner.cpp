@@ -2,6 +2,7 @@
 
 #include "csv.hpp"
 #include "hash.hpp"
+#include "slurm.hpp"
 
 #include <fcntl.h>
 #include <spdlog/spdlog.h>
@@ -134,23 +135,7 @@ std::string resolve_data_path(const std::string& rel, const std::vector<std::str
 }
 
 std::vector<std::size_t> shard_cells(const Experiment& x, const PipelineDecl& p, int index, int count) {
-  if (count <= 1) {
-    std::vector<std::size_t> all(x.cells.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    return all;
-  }
-  // Cost of a cell = its attack-scoped work; dataset-scoped work is shared and split with the dataset.
-  double cell_cost = 0;
-  for (const auto& n : p.nodes)
-    if (n.scope & kAttack) cell_cost += n.cost * (n.replicas ? std::max(1, n.replicas(x.cells.front().parameters)) : 1);
-  std::vector<double> load(count, 0.0);
-  std::vector<std::size_t> mine;
-  for (const auto& c : x.cells) {
-    const int s = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
-    load[s] += std::max(cell_cost, 1e-9);
-    if (s == index) mine.push_back(c.index);
-  }
-  return mine;
+  return shard_cells_by_dataset(x, p, index, count);
 }
 
 std::vector<CellRecord> read_records(const Experiment& x, const PipelineDecl& p, const std::string& path) {
@@ -213,7 +198,8 @@ RunSummary run_experiment(const Experiment& x, const PipelineDecl& p, const RunS
     if (!rows.empty() && rows.front() == header) {
       std::unordered_map<std::string, const Cell*> by_id;
       for (const auto& c : x.cells) by_id[c.id] = &c;
-      const int cst = 7, cid = 1;
+      const auto col = [&header](const char* n) { return std::find(header.begin(), header.end(), n) - header.begin(); };
+      const auto cst = col("status"), cid = col("cell_id");
       for (std::size_t r = 1; r < rows.size(); ++r) {
         auto& row = rows[r];
         if (row.size() != header.size() || row[cst] != "ok") continue;

@@ -3,3 +3,6 @@
 if(TARGET umbi_geodesic AND TARGET umbi_synthetic)
   umbi_add_bench(bench_geodesic SOURCES bench_geodesic.cpp LIBS umbi_geodesic umbi_synthetic umbi_mesh)
 endif()
+if(TARGET umbi_partition AND TARGET umbi_remesh)
+  umbi_add_bench(bench_partition SOURCES bench_partition.cpp LIBS umbi_partition umbi_remesh umbi_geodesic umbi_mesh)
+endif()

@@ -454,7 +454,8 @@ MultiScaleEstimator::MultiScaleEstimator(const Mesh& m, const Topology& t) : imp
     I.V = m.V;
     I.nref = vertex_normals(m);
     const BBox bb = bounding_box(m);
-    I.diag = bb.diagonal();
+    // Scales are % of the principal-axes box diagonal (mesh.hpp): the same after a rotation (RST attack).
+    I.diag = principal_diagonal(m);
     I.referenced.assign(m.nv(), 0);
     for (const auto& f : m.F)
       for (int k = 0; k < 3; ++k) I.referenced[f[k]] = 1;

@@ -103,6 +103,8 @@ class MultiScaleEstimator {
   CurvatureField at_radius(double radius) const;  // thread-safe; radius in mesh units, > 0
   // One scale given in % of the bounding-box diagonal.
   CurvatureField at_percent(double percent) const { return at_radius(percent * 0.01 * diagonal()); }
+  // The size "% of the diagonal" refers to: principal_diagonal(m) (rotation-invariant; equals the
+  // axis-aligned bounding-box diagonal for a shape in its principal frame).
   double diagonal() const;
 
  private:

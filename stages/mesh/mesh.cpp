@@ -1,5 +1,7 @@
 #include "mesh/mesh.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -16,6 +18,35 @@ BBox bounding_box(const std::vector<Vec3>& points) {
     b.hi = b.hi.cwiseMax(p);
   }
   return b;
+}
+
+double principal_diagonal(const Mesh& m) {
+  if (m.F.empty()) return bbox_diagonal(m);
+  // Surface moments: for a uniform density on triangle abc, E[x] = (a+b+c)/3 and
+  // E[x xᵀ] = (aaᵀ + bbᵀ + ccᵀ + (a+b+c)(a+b+c)ᵀ)/12.
+  double area = 0;
+  Vec3 first = Vec3::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (std::size_t f = 0; f < m.nf(); ++f) {
+    const Vec3 &a = m.V[m.F[f][0]], &b = m.V[m.F[f][1]], &c = m.V[m.F[f][2]];
+    const double w = face_area(m, f);
+    const Vec3 s = a + b + c;
+    area += w;
+    first += w * s / 3.0;
+    second += w * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose()) / 12.0;
+  }
+  if (!(area > 0)) return bbox_diagonal(m);
+  const Vec3 mean = first / area;
+  const Eigen::Matrix3d cov = second / area - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Matrix3d axes = es.eigenvectors();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& p : m.V) {
+    const Vec3 q = axes.transpose() * (p - mean);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  return (hi - lo).norm();
 }
 
 Vec3 face_normal_area(const Mesh& m, std::size_t f) {

@@ -35,6 +35,12 @@ inline BBox bounding_box(const Mesh& m) { return bounding_box(m.V); }
 // Length of the axis-aligned bounding-box diagonal: the paper's unit for every scale and strength.
 inline double bbox_diagonal(const Mesh& m) { return bounding_box(m).diagonal(); }
 
+// Rotation-invariant size for feature scales: the diagonal of the bounding box taken in the surface's own
+// principal axes (area-weighted PCA of the surface, exact triangle second moments). It equals the
+// axis-aligned diagonal for a shape already in its principal frame, and — unlike the axis-aligned one — is
+// unchanged by a rotation, so scales and distances in "% of the diagonal" mean the same after an RST attack.
+double principal_diagonal(const Mesh& m);
+
 // Unnormalised face normal (twice the area times the unit normal).
 Vec3 face_normal_area(const Mesh& m, std::size_t f);
 double face_area(const Mesh& m, std::size_t f);

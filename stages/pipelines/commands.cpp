@@ -7,6 +7,8 @@
 #include "pipelines/datasets.hpp"
 #include "pipelines/nodes.hpp"
 #include "pipelines/umbilic_nodes.hpp"
+#include "partition/partition.hpp"
+#include "remesh/remesh.hpp"
 
 #include <filesystem>
 #include <tbb/parallel_for.h>
@@ -147,6 +149,39 @@ int run_umbilics(const UmbilicsCmd& c) {
   return 0;
 }
 
+struct PartitionCmd {
+  std::string mesh, out;
+  int farthest = 0;  // > 0: that many farthest-point seeds instead of the selected umbilics
+  int level = 4;
+  std::vector<std::string> sets;
+};
+
+int run_partition(const PartitionCmd& c) {
+  const auto loaded = load_mesh(c.mesh);
+  const Mesh& m = loaded.mesh;
+  const Topology t = Topology::build(m);
+  std::vector<geodesic::SurfacePoint> seeds;
+  if (c.farthest > 0) {
+    seeds = geodesic::farthest_point_samples(m, t, c.farthest, geodesic::vertex_point(m, t, 0));
+  } else {
+    // The seeds of §8.3 are the robust umbilics of §8.2, inside their triangles.
+    const auto sel = umbilics::detect_robust_umbilics(m, umbilic_options(params_with_overrides(umbilic_params(), c.sets))).selected;
+    for (const auto& u : sel) seeds.push_back({u.triangle, u.barycentric});
+    if (seeds.empty()) seeds.push_back(geodesic::vertex_point(m, t, 0));
+  }
+  const auto p = partition::partition(m, t, seeds);
+  remesh::RemeshOptions ro;
+  ro.level = c.level;
+  const auto r = remesh::remesh(m, p, ro);
+  remesh::write_outputs(c.out, m, p, r);
+  std::size_t uncovered = 0;
+  for (int f : p.face_patch) uncovered += f < 0;
+  std::cout << "seeds=" << seeds.size() << " virtual=" << p.virtual_seeds << " patches=" << p.patches.size()
+            << " uncovered_faces=" << uncovered << " -> " << c.out
+            << "/{patches.ply, delaunay_edges.ply, remeshed.ply, patches.csv, remesh.csv, summary.txt}\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::string>& roots) {
@@ -191,6 +226,21 @@ void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::strin
   umb->callback([u, &exit_code] {
     try {
       exit_code = run_umbilics(*u);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      exit_code = 2;
+    }
+  });
+  auto pc = std::make_shared<PartitionCmd>();
+  auto* part = cli.add_subcommand("partition", "geodesic Delaunay partition of one mesh and its regular remesh (section 8.3)");
+  part->add_option("mesh", pc->mesh, "mesh file")->required()->check(CLI::ExistingFile);
+  part->add_option("--out", pc->out, "output folder")->required();
+  part->add_option("--farthest", pc->farthest, "use K farthest-point seeds instead of the selected umbilics");
+  part->add_option("--level", pc->level, "regular remesh level L ((2^L+1)(2^L+2)/2 vertices per patch)");
+  part->add_option("--set", pc->sets, "umbilic parameter key=value (as for `umbilics`)");
+  part->callback([pc, &exit_code] {
+    try {
+      exit_code = run_partition(*pc);
     } catch (const std::exception& e) {
       std::cerr << "error: " << e.what() << "\n";
       exit_code = 2;

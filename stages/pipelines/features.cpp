@@ -65,7 +65,10 @@ engine::PipelineDecl features_pipeline() {
     const auto& atk = in.get<attacks::AttackResult>("attack");
     std::function<Vec3(const Vec3&)> map;
     if (atk.transform) map = [T = *atk.transform](const Vec3& x) { return T.apply(x); };
-    const double match = c.params.number("umbilics.match") / 100.0 * a.diagonal;
+    // The same matching distance as between scales (select_robust): % of the diagonal, at least
+    // umbilics.match_edges mean edges of the original.
+    const double match = std::max(c.params.number("umbilics.match") / 100.0 * a.diagonal,
+                                  c.params.number("umbilics.match_edges") * mean_edge_length(in.get<Dataset>("load").mesh));
     const double rep = umbilics::repeatability(o.selected, a.selected, match, map);
     return std::map<std::string, std::string>{{"repeatability", engine::format_number(rep)},
                                               {"umbilics_original", std::to_string(o.selected.size())},

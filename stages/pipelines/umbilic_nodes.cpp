@@ -18,6 +18,8 @@ std::vector<ParamSpec> umbilic_params() {
       {"filter.nu", Kind::number, d.filter.nu, "smoothing weight nu of eq. 8.16", 0.0, 10.0, {}},
       {"umbilics.match", Kind::number, d.select.match_percent,
        "matching distance between scales and for repeatability, % of the diagonal", 1e-6, 100.0, {}},
+      {"umbilics.match_edges", Kind::number, d.select.match_edges,
+       "lower bound of the matching distance, in mean edge lengths (coarse meshes)", 0.0, 1000.0, {}},
       {"umbilics.min_score", Kind::integer, static_cast<long long>(d.select.min_score), "minimum multi-scale score kept", 1.0, 1000.0, {}},
       {"umbilics.score_slack", Kind::integer, static_cast<long long>(d.select.score_slack),
        "keep scores >= best - slack (the most robust)", 0.0, 1000.0, {}},
@@ -41,6 +43,7 @@ curvature::FilterOptions filter_options(const engine::ParamSet& p) {
 umbilics::SelectOptions select_options(const engine::ParamSet& p) {
   umbilics::SelectOptions o;
   o.match_percent = p.number("umbilics.match");
+  o.match_edges = p.number("umbilics.match_edges");
   o.min_score = static_cast<int>(p.integer("umbilics.min_score"));
   o.score_slack = static_cast<int>(p.integer("umbilics.score_slack"));
   o.nms_percent = p.number("umbilics.nms");

@@ -105,7 +105,9 @@ TEST(Cli, FailingDatasetFailsOnlyItsCellsAndExitsOne) {
   ASSERT_EQ(t.rows.size(), 4u);
   for (const auto& r : t.rows) {
     EXPECT_EQ(r[t.column("status")], r[t.column("dataset")] == "good" ? "ok" : "failed");
-    if (r[t.column("dataset")] == "missing") EXPECT_NE(r[t.column("error")].find("no/such/file.off"), std::string::npos);
+    if (r[t.column("dataset")] == "missing") {
+      EXPECT_NE(r[t.column("error")].find("no/such/file.off"), std::string::npos);
+    }
   }
   EXPECT_NE(out.find("--cell"), std::string::npos) << "the log says how to re-run a failed cell";
 }

@@ -61,9 +61,9 @@ parameters: {metrics.samples: 50000}
 TEST(Features, RigidAndReorderAttacksKeepEveryUmbilicAndTheTableSaysSo) {
   const auto r = run(R"(name: f
 pipeline: features
-datasets: [{name: e, synthetic: {shape: ellipsoid, axes: [3, 2, 1], vertices: 3000, sampling: jittered}}]
+datasets: [{name: e, synthetic: {shape: ellipsoid, axes: [3, 2, 1], vertices: 5000, sampling: jittered}}]
 attacks: [{type: none}, {type: rst}, {type: reorder}, {type: noise, strength: [0.05]}]
-parameters: {metrics.samples: 20000, curvature.scales: [0.8, 1.6, 2, 3.2, 4, 8], umbilics.min_score: 3, umbilics.score_slack: 3}
+parameters: {metrics.samples: 20000, curvature.scales: [0.4, 0.8, 1.6, 2, 3.2, 4, 8], umbilics.min_score: 5, umbilics.score_slack: 3}
 )",
                      "feat");
   ASSERT_EQ(r.cells.rows.size(), 4u);
@@ -73,7 +73,8 @@ parameters: {metrics.samples: 20000, curvature.scales: [0.8, 1.6, 2, 3.2, 4, 8],
     EXPECT_EQ(at(r.cells, i, "repeatability"), "1") << at(r.cells, i, "attack");
     EXPECT_EQ(at(r.cells, i, "umbilics_attacked"), at(r.cells, i, "umbilics_original"));
   }
-  EXPECT_GT(std::stoi(at(r.cells, 0, "umbilics_original")), 0);
+  // The ellipsoid (3, 2, 1) has exactly four umbilics, all wedges.
+  EXPECT_EQ(at(r.cells, 0, "umbilics_original"), "4");
   // Poincaré–Hopf on a closed genus-0 surface at every scale.
   EXPECT_EQ(at(r.cells, 0, "ph_residual_original"), "0");
   const auto table = engine::Table::load(r.dir + "/fig8_14.csv");

@@ -1,0 +1,119 @@
+// Geodesic Delaunay partition (§8.3.2) and regular remeshing (§8.3.3) on real meshes: seconds and peak memory of
+// each step, beside the single Voronoi propagate() the partition starts from (the reference scale: the partition
+// costs one bounded front + one harmonic solve per curved triangle, in parallel over triangles).
+//
+//   bench_partition [mesh ...] [--seeds K] [--level L] [--out DIR]
+//   (default: horse.off and igea.off of the shared data, K = 30, L = 4; --out writes the PLY/CSV outputs)
+//
+// Peak memory: VmHWM during the step, reset through /proc/self/clear_refs = 5 just before it (so it includes
+// the mesh and topology already loaded).
+#include "geodesic/geodesic.hpp"
+#include "mesh/io.hpp"
+#include "partition/partition.hpp"
+#include "remesh/remesh.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+using namespace umbi;
+namespace geo = umbi::geodesic;
+namespace part = umbi::partition;
+
+namespace {
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+long status_kb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(in, line))
+    if (line.rfind(k, 0) == 0) return std::atol(line.c_str() + k.size());
+  return -1;
+}
+void reset_peak() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+struct Step {
+  double seconds;
+  double peak_mb;
+};
+Step measure(const std::function<void()>& f) {
+  reset_peak();
+  const double t0 = now();
+  f();
+  return {now() - t0, static_cast<double>(status_kb("VmHWM")) / 1024.0};
+}
+
+void bench_mesh(const std::string& path, int k, int level, const std::string& out) {
+  const Mesh m = load_mesh(path).mesh;
+  const double diag = bbox_diagonal(m);
+  std::printf("\n== %s: %zu vertices, %zu faces, diagonal %.4g\n", path.c_str(), m.nv(), m.nf(), diag);
+  Topology t;
+  const Step s_topo = measure([&] { t = Topology::build(m); });
+  std::vector<geo::SurfacePoint> seeds;
+  const Step s_seeds = measure([&] { seeds = geo::farthest_point_samples(m, t, k, geo::vertex_point(m, t, 0)); });
+  geo::GeodesicField f;
+  const Step s_vor = measure([&] { f = geo::propagate(m, t, seeds); });
+  part::Partition p;
+  const Step s_part = measure([&] { p = part::partition(m, t, seeds); });
+  std::vector<remesh::RemeshedPatch> r;
+  remesh::RemeshOptions ro;
+  ro.level = level;
+  const Step s_rem = measure([&] { r = remesh::remesh(m, p, ro); });
+  double hmax = 0, ang = 0, area = 0, hto = 0, hfrom = 0;
+  int nonbij = 0, within = 0;
+  for (const auto& x : r) {
+    hmax = std::max(hmax, x.hausdorff);
+    hto = std::max(hto, x.to_surface);
+    hfrom = std::max(hfrom, x.from_surface);
+    within += x.hausdorff <= 0.002 * diag;
+  }
+  for (const auto& P : p.patches) {
+    ang = std::max(ang, P.angle_distortion);
+    area = std::max(area, P.area_distortion);
+    nonbij += !P.bijective;
+  }
+  std::printf("  topology            %7.3f s   peak %7.1f MB\n", s_topo.seconds, s_topo.peak_mb);
+  std::printf("  FPS seeds (K=%d)    %7.3f s   peak %7.1f MB\n", k, s_seeds.seconds, s_seeds.peak_mb);
+  std::printf("  Voronoi propagate   %7.3f s   peak %7.1f MB   (reference)\n", s_vor.seconds, s_vor.peak_mb);
+  std::printf("  partition           %7.3f s   peak %7.1f MB   = %.1f x propagate\n", s_part.seconds, s_part.peak_mb,
+              s_part.seconds / std::max(s_vor.seconds, 1e-9));
+  std::printf("  remesh L=%d          %7.3f s   peak %7.1f MB\n", level, s_rem.seconds, s_rem.peak_mb);
+  std::printf("  partition + remesh  %7.3f s\n", s_part.seconds + s_rem.seconds);
+  std::printf("  seeds %zu (virtual %d), patches %zu, failed %d, uncovered faces %d, unassigned %d, non-bijective %d\n",
+              p.seeds.size(), p.virtual_seeds, p.patches.size(), p.failed_patches, p.uncovered_faces,
+              p.unassigned_faces, nonbij);
+  std::printf("  max angle distortion %.3f, max area distortion %.3f, max Hausdorff %.3g (%.3f %% of diagonal; "
+              "remesh->surface %.3f %%, surface->remesh %.3f %%), patches within 0.2 %%: %d of %zu\n",
+              ang, area, hmax, 100.0 * hmax / diag, 100.0 * hto / diag, 100.0 * hfrom / diag, within, r.size());
+  if (!out.empty()) remesh::write_outputs(out + "/" + std::filesystem::path(path).stem().string(), m, p, r);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> meshes;
+  int k = 30, level = 4;
+  std::string out;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--seeds" && i + 1 < argc) k = std::atoi(argv[++i]);
+    else if (a == "--level" && i + 1 < argc) level = std::atoi(argv[++i]);
+    else if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else meshes.push_back(a);
+  }
+  if (meshes.empty()) meshes = {std::string(UMBI_SHARED_DATA) + "/horse.off", std::string(UMBI_SHARED_DATA) + "/igea.off"};
+  for (const auto& p : meshes) {
+    try {
+      bench_mesh(p, k, level, out);
+    } catch (const std::exception& e) {
+      std::printf("%s: %s\n", p.c_str(), e.what());
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,232 @@
+#include "partition/harmonic.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace umbi::partition {
+
+namespace {
+
+// Face corners rotated so that the smallest local index comes first (orientation kept): every per-face
+// formula is then evaluated in an order fixed by positions, whatever the mesh's corner rotation.
+Face canonical(const Face& f) {
+  int k = 0;
+  if (f[1] < f[k]) k = 1;
+  if (f[2] < f[k]) k = 2;
+  return {f[k], f[(k + 1) % 3], f[(k + 2) % 3]};
+}
+
+}  // namespace
+
+DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicOptions& o) {
+  DiskMap d;
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  if (faces.empty()) throw std::invalid_argument("harmonic_disk_map: empty patch");
+  for (int f : faces)
+    if (f < 0 || static_cast<std::size_t>(f) >= m.nf())
+      throw std::invalid_argument("harmonic_disk_map: face " + std::to_string(f) + " out of range");
+  d.faces = faces;
+
+  // Local vertices sorted by position (ties by mesh index, only on duplicated points).
+  for (int f : faces)
+    for (int c = 0; c < 3; ++c) d.vertices.push_back(m.F[f][c]);
+  std::sort(d.vertices.begin(), d.vertices.end());
+  d.vertices.erase(std::unique(d.vertices.begin(), d.vertices.end()), d.vertices.end());
+  std::sort(d.vertices.begin(), d.vertices.end(), [&](int a, int b) {
+    if (position_less(m.V[a], m.V[b])) return true;
+    if (position_less(m.V[b], m.V[a])) return false;
+    return a < b;
+  });
+  const int nv = static_cast<int>(d.vertices.size());
+  std::vector<std::pair<int, int>> sorted_ids(nv);  // (mesh vertex, local)
+  for (int i = 0; i < nv; ++i) sorted_ids[i] = {d.vertices[i], i};
+  std::sort(sorted_ids.begin(), sorted_ids.end());
+  auto local = [&](int v) {
+    auto it = std::lower_bound(sorted_ids.begin(), sorted_ids.end(), std::make_pair(v, -1));
+    return it->second;
+  };
+  d.local_faces.resize(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    for (int c = 0; c < 3; ++c) d.local_faces[i][c] = local(m.F[faces[i]][c]);
+
+  // Edges: (lo, hi, face, corner-opposite) sorted; groups of one are boundary, of two interior.
+  struct HalfEdge { int lo, hi, from, to, face, corner; };
+  std::vector<HalfEdge> he;
+  he.reserve(3 * faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const Face& f = d.local_faces[i];
+    for (int c = 0; c < 3; ++c) {
+      const int a = f[(c + 1) % 3], b = f[(c + 2) % 3];
+      he.push_back({std::min(a, b), std::max(a, b), a, b, static_cast<int>(i), c});
+    }
+  }
+  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
+    if (x.lo != y.lo) return x.lo < y.lo;
+    if (x.hi != y.hi) return x.hi < y.hi;
+    return x.face < y.face;
+  });
+  std::vector<int> next(nv, -1);
+  std::vector<std::array<int, 2>> edges;
+  std::vector<int> he_edge(he.size());
+  for (std::size_t i = 0; i < he.size();) {
+    std::size_t j = i;
+    while (j < he.size() && he[j].lo == he[i].lo && he[j].hi == he[i].hi) he_edge[j++] = static_cast<int>(edges.size());
+    edges.push_back({he[i].lo, he[i].hi});
+    if (j - i > 2) { d.reason = "non-manifold edge"; return d; }
+    if (j - i == 1) {
+      if (next[he[i].from] >= 0) { d.reason = "pinched boundary vertex"; return d; }
+      next[he[i].from] = he[i].to;
+    }
+    i = j;
+  }
+  // Boundary loops in the order of their smallest local vertex.
+  std::vector<std::vector<int>> loops;
+  std::vector<char> seen(nv, 0);
+  for (int v = 0; v < nv; ++v) {
+    if (next[v] < 0 || seen[v]) continue;
+    std::vector<int> loop;
+    for (int u = v; !seen[u]; u = next[u]) {
+      if (next[u] < 0) { d.reason = "open boundary chain"; return d; }
+      seen[u] = 1;
+      loop.push_back(u);
+    }
+    loops.push_back(std::move(loop));
+  }
+  d.boundary_loops = static_cast<int>(loops.size());
+  const long chi = static_cast<long>(nv) - static_cast<long>(edges.size()) + static_cast<long>(faces.size());
+  if (loops.empty()) { d.reason = "closed patch (no boundary)"; return d; }
+  if (2 - d.boundary_loops - chi != 0) { d.reason = "patch has a handle (genus > 0)"; return d; }
+
+  auto Vl = [&](int i) -> const Vec3& { return m.V[d.vertices[i]]; };
+  std::size_t outer = 0;
+  double outer_len = -1;
+  std::vector<double> loop_len(loops.size(), 0);
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    for (std::size_t i = 0; i < loops[l].size(); ++i)
+      loop_len[l] += (Vl(loops[l][(i + 1) % loops[l].size()]) - Vl(loops[l][i])).norm();
+    if (loop_len[l] > outer_len) { outer_len = loop_len[l]; outer = l; }
+  }
+  d.uv.assign(nv, Eigen::Vector2d::Zero());
+  std::vector<char> fixed(nv, 0);
+  {
+    const std::vector<int>& L = loops[outer];
+    double s = 0;
+    for (std::size_t i = 0; i < L.size(); ++i) {
+      const double th = 2.0 * std::numbers::pi * s / outer_len;
+      d.uv[L[i]] = Eigen::Vector2d(std::cos(th), std::sin(th));
+      fixed[L[i]] = 1;
+      s += (Vl(L[(i + 1) % L.size()]) - Vl(L[i])).norm();
+    }
+  }
+
+  // Cotangent weights (eq. of the discrete Dirichlet energy), per edge.
+  std::vector<double> w(edges.size(), 0.0);
+  for (std::size_t i = 0; i < he.size(); ++i) {
+    const Face& f = d.local_faces[he[i].face];
+    const int c = he[i].corner;
+    const Vec3 a = Vl(f[(c + 1) % 3]) - Vl(f[c]), b = Vl(f[(c + 2) % 3]) - Vl(f[c]);
+    const double cr = a.cross(b).norm();
+    w[he_edge[i]] += 0.5 * (cr > 0 ? a.dot(b) / cr : 0.0);
+  }
+  double mean_abs = 0;
+  for (double x : w) mean_abs += std::abs(x);
+  mean_abs = edges.empty() ? 1.0 : mean_abs / static_cast<double>(edges.size());
+  const double floor = std::max(o.min_weight, 0.0) * mean_abs;
+  for (double& x : w) x = std::max(x, floor > 0 ? floor : x);
+
+  std::vector<int> fidx(nv, -1);
+  int nfree = 0;
+  for (int v = 0; v < nv; ++v)
+    if (!fixed[v]) fidx[v] = nfree++;
+  // Inner loops are closed by a virtual fan vertex (spoke weight = mean |w|): the patch becomes a triangulated
+  // disk with positive weights, so the Tutte guarantee (no fold-over) holds with holes too.
+  const int nreal = nfree;
+  nfree += static_cast<int>(loops.size()) - 1;
+  if (nfree > 0) {
+    std::vector<Eigen::Triplet<double>> trip;
+    std::vector<double> diag(nfree, 0.0);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nfree, 2);
+    int hub = nreal;
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+      if (l == outer) continue;
+      for (int v : loops[l]) {
+        const int iv = fidx[v];
+        diag[iv] += mean_abs;
+        diag[hub] += mean_abs;
+        trip.emplace_back(iv, hub, -mean_abs);
+        trip.emplace_back(hub, iv, -mean_abs);
+      }
+      ++hub;
+    }
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      const int a = edges[e][0], b = edges[e][1];
+      const int ia = fidx[a], ib = fidx[b];
+      if (ia >= 0) diag[ia] += w[e];
+      if (ib >= 0) diag[ib] += w[e];
+      if (ia >= 0 && ib >= 0) {
+        trip.emplace_back(ia, ib, -w[e]);
+        trip.emplace_back(ib, ia, -w[e]);
+      } else if (ia >= 0) {
+        rhs.row(ia) += w[e] * d.uv[b].transpose();
+      } else if (ib >= 0) {
+        rhs.row(ib) += w[e] * d.uv[a].transpose();
+      }
+    }
+    for (int i = 0; i < nfree; ++i) trip.emplace_back(i, i, diag[i]);
+    Eigen::SparseMatrix<double> A(nfree, nfree);
+    A.setFromTriplets(trip.begin(), trip.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    if (solver.info() != Eigen::Success)
+      throw std::runtime_error("harmonic_disk_map: factorisation failed (" + std::to_string(nfree) + " free vertices)");
+    const Eigen::MatrixXd x = solver.solve(rhs);
+    for (int v = 0; v < nv; ++v)
+      if (fidx[v] >= 0) d.uv[v] = x.row(fidx[v]).transpose();
+  }
+  for (const Face& f0 : d.local_faces) {
+    const Face f = canonical(f0);
+    const Eigen::Vector2d e1 = d.uv[f[1]] - d.uv[f[0]], e2 = d.uv[f[2]] - d.uv[f[0]];
+    if (e1.x() * e2.y() - e1.y() * e2.x() <= 0) ++d.flipped;
+  }
+  d.ok = true;
+  return d;
+}
+
+std::vector<Eigen::Vector2d> face_singular_values(const Mesh& m, const DiskMap& d) {
+  std::vector<Eigen::Vector2d> out(d.local_faces.size(), Eigen::Vector2d::Zero());
+  if (!d.ok) return out;
+  double a3 = 0, auv = 0;
+  for (const Face& f0 : d.local_faces) {
+    const Face f = canonical(f0);
+    const Vec3 p0 = m.V[d.vertices[f[0]]], p1 = m.V[d.vertices[f[1]]], p2 = m.V[d.vertices[f[2]]];
+    a3 += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    const Eigen::Vector2d e1 = d.uv[f[1]] - d.uv[f[0]], e2 = d.uv[f[2]] - d.uv[f[0]];
+    auv += 0.5 * std::abs(e1.x() * e2.y() - e1.y() * e2.x());
+  }
+  const double s = auv > 0 ? std::sqrt(a3 / auv) : 1.0;
+  for (std::size_t i = 0; i < d.local_faces.size(); ++i) {
+    const Face f = canonical(d.local_faces[i]);
+    const Vec3 p0 = m.V[d.vertices[f[0]]], e1 = m.V[d.vertices[f[1]]] - p0, e2 = m.V[d.vertices[f[2]]] - p0;
+    const double l1 = e1.norm();
+    const double cr = e1.cross(e2).norm();
+    if (l1 <= 0 || cr <= 0) continue;
+    Eigen::Matrix2d P;  // 3D triangle in its own orthonormal frame (x along e1)
+    P << l1, e1.dot(e2) / l1, 0, cr / l1;
+    Eigen::Matrix2d U;
+    U.col(0) = s * (d.uv[f[1]] - d.uv[f[0]]);
+    U.col(1) = s * (d.uv[f[2]] - d.uv[f[0]]);
+    const Eigen::Matrix2d J = U * P.inverse();
+    const double E = 0.5 * (J(0, 0) + J(1, 1)), F = 0.5 * (J(0, 0) - J(1, 1));
+    const double G = 0.5 * (J(1, 0) + J(0, 1)), H = 0.5 * (J(1, 0) - J(0, 1));
+    const double Q = std::hypot(E, H), R = std::hypot(F, G);
+    out[i] = Eigen::Vector2d(Q + R, std::abs(Q - R));
+  }
+  return out;
+}
+
+}  // namespace umbi::partition

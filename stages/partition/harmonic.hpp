@@ -1,0 +1,58 @@
+#pragma once
+// Harmonic parameterization of a topological disk cut out of a mesh (chapter §8.3.2, "a harmonic
+// parameterization of the disk": the geodesic circle patch around a centroid is mapped to the unit disk).
+//
+// Choices. Cotangent weights w_ij = (cot α_ij + cot β_ij)/2 (the discrete Dirichlet energy), clamped below at
+// HarmonicOptions::min_weight × (mean |w|): negative cotangents (obtuse triangles) are what can fold a
+// harmonic map, and with positive symmetric weights and a convex boundary the map is a Tutte embedding, hence
+// bijective (Floater 2003). The outer boundary loop (the longest by length) goes to the unit circle by arc
+// length, counter-clockwise in the face orientation, starting at its lexicographically smallest vertex, so
+// uv orientation agrees with the surface's. Inner loops (mesh holes inside the patch) are closed by a virtual
+// fan vertex (spoke weight = mean |w|), so the system is that of a triangulated disk with positive weights and
+// the Tutte guarantee still holds; the hole's image is the fan's polygon.
+// Eigen SimplicialLDLT on a matrix assembled in an order fixed by vertex positions (local vertices are sorted
+// lexicographically by position), so relabelling the mesh gives bit-identical uv.
+#include "mesh/mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace umbi::partition {
+
+struct HarmonicOptions {
+  // Lower clamp of the cotangent weights, relative to the mean absolute weight (dimensionless). > 0 keeps
+  // every weight positive (bijective Tutte-type map); 0 would allow the negative weights of obtuse triangles.
+  double min_weight = 1e-3;
+};
+
+struct DiskMap {
+  bool ok = false;           // false: not a disk with holes (handles, pinched boundary, no boundary); uv empty
+  std::string reason;        // why not ok
+  std::vector<int> vertices; // local → mesh vertex, sorted by position
+  std::vector<int> faces;    // mesh faces of the patch (as given, sorted ascending)
+  std::vector<Face> local_faces;            // per face, local vertex indices (mesh corner order)
+  std::vector<Eigen::Vector2d> uv;          // per local vertex, in the closed unit disk
+  int boundary_loops = 0;    // 1 for a disk; > 1 when mesh holes lie inside the patch
+  int flipped = 0;           // faces with uv signed area ≤ 0 (0 ⇔ bijective, the boundary being a circle)
+  bool bijective() const { return ok && flipped == 0; }
+};
+
+// Maps the mesh faces `faces` (a connected patch) to the unit disk. Returns ok = false (with a reason) when
+// the patch has genus > 0, a vertex with two boundary fans, or no boundary; throws std::invalid_argument on
+// out-of-range faces and std::runtime_error if the sparse factorisation fails.
+DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicOptions& o = {});
+
+// Per-face Jacobian singular values σ1 ≥ σ2 of the map surface → uv, after scaling uv so that the total uv
+// area equals the total surface area of the faces (so σ1σ2 = 1 on average). Returned as (σ1, σ2).
+std::vector<Eigen::Vector2d> face_singular_values(const Mesh& m, const DiskMap& d);
+
+// Lexicographic order of positions (x, then y, then z): the tie-breaker that makes results index-free.
+inline bool position_less(const Vec3& a, const Vec3& b) {
+  if (a.x() != b.x()) return a.x() < b.x();
+  if (a.y() != b.y()) return a.y() < b.y();
+  return a.z() < b.z();
+}
+
+}  // namespace umbi::partition

@@ -1,0 +1,124 @@
+#pragma once
+// Geodesic Delaunay partition of a mesh into curved triangles between seeds (chapter §8.3.2–8.3.3).
+//
+// Construction (one curved triangle per Voronoi vertex = geodesic Delaunay triangle):
+//  1. Geodesic Voronoi diagram of the seeds (geodesic::propagate); its vertices c_{i1,i2,i3} (faces where three
+//     fronts meet, geodesic::voronoi_vertices) are the centroids of the Delaunay triangles.
+//  2. For each centroid, the geodesic circle patch: the faces within radius circle_margin × (farthest of its
+//     three seeds) of the centroid (a bounded propagate from the centroid), kept to the component of the
+//     centroid's face. The radius is enlarged until the three seeds' faces are inside, and shrunk (never below
+//     the seeds) if the patch has a handle (the harmonic map needs a disk; mesh holes inside are allowed).
+//  3. Harmonic map of that disk to the unit disk (harmonic.hpp). The seeds are located in the disk by their
+//     barycentric coordinates; the straight triangle between their images is the Delaunay triangle in the
+//     harmonic plane, and the faces whose barycentre image lies inside it are the curved triangle's claim.
+//  4. Merging common edges: neighbouring curved triangles overlap or leave slivers along their shared edge
+//     (each edge is straight in its own parameterization). A face claimed by several triangles goes to the
+//     one whose parameterization is less distorted at that face (score |ln σ1/σ2| + |ln σ1σ2|, after scaling
+//     uv to the patch's area); ties to the lower patch index. Each patch then keeps only its largest connected
+//     piece (by area).
+//  5. Coverage: faces nobody claims are "uncovered". If an uncovered region is large (> virtual_region_percent
+//     of the area), a virtual seed is added at its vertex farthest from all seeds (chapter: "virtual geodesic
+//     circles centred at the farthest point") and everything is recomputed, up to max_virtual_rounds times.
+//     The remaining uncovered faces (slivers along edges, strips along mesh borders) join the nearest patch
+//     through a face-to-face Dijkstra on barycentre distances (ties by patch index).
+//
+// Uniqueness. Every step is a function of positions only (geodesic is reorder-invariant; disk vertices are
+// sorted by position; sums run in fixed orders; ties broken by seed indices or positions), so relabelling the
+// vertices/faces (the `reorder` attack) gives the same partition. Patches are sorted by seed triple; the
+// per-patch work runs in parallel (TBB) but each patch's result depends on nothing else, and the merge runs in
+// patch order, so the result does not depend on the thread count.
+//
+// Euler: on a closed surface of genus g with k well-spread seeds there are 2k − 4 + 4g curved triangles.
+#include "geodesic/geodesic.hpp"
+#include "mesh/mesh.hpp"
+#include "mesh/topology.hpp"
+#include "partition/harmonic.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace umbi::partition {
+
+struct PartitionOptions {
+  // Radius of the geodesic circle patch around a centroid, as a multiple of the distance from the centroid to
+  // its farthest seed (dimensionless, > 1 so that the seeds lie strictly inside the disk).
+  double circle_margin = 1.3;
+  // Rounds of "add a virtual seed in the largest uncovered region and recompute" (0: never add seeds).
+  int max_virtual_rounds = 3;
+  // An uncovered region (connected faces no curved triangle claims) triggers a virtual seed when its area
+  // exceeds this % of the surface area; smaller ones are slivers along shared edges / borders and are merged.
+  double virtual_region_percent = 2.0;
+  HarmonicOptions harmonic;           // cotangent weight clamp of the disk maps
+  geodesic::GeodesicOptions geodesic; // front method (max_distance is ignored: set per patch)
+};
+
+struct Patch {
+  std::array<int, 3> seeds{};  // seed indices (into Partition::seeds), ascending
+  // Corner order for remeshing: seeds[corner[0]], seeds[corner[1]], seeds[corner[2]] are counter-clockwise in
+  // uv (hence in the surface's orientation); corner[0] = 0 (the smallest seed).
+  std::array<int, 3> corner{0, 1, 2};
+  int centroid_face = -1;      // the Voronoi vertex's face
+  double radius = 0;           // geodesic circle radius used, mesh units
+  DiskMap disk;                // harmonic map of the circle patch (a superset of the final faces)
+  Eigen::Vector2d corners[3];  // uv of seeds[0], seeds[1], seeds[2]
+  std::vector<int> claimed;    // faces whose barycentre image is inside the uv triangle (own parameterization)
+  std::vector<int> faces;      // final faces of the patch after merging (sorted)
+  // Distortion of the parameterization over `faces` (area-weighted means; 1 = none): angle = σ1/σ2,
+  // area = max(σ1σ2, 1/(σ1σ2)) with uv scaled to the disk's area.
+  double angle_distortion = 1, area_distortion = 1;
+  bool bijective = false;      // disk map without flipped triangles
+};
+
+struct Partition {
+  std::vector<geodesic::SurfacePoint> seeds;  // input seeds followed by the virtual ones
+  int virtual_seeds = 0;
+  std::vector<Patch> patches;                 // sorted by seed triple
+  std::vector<int> face_patch;                // per mesh face: patch index, −1 if none (component without patch)
+  int uncovered_faces = 0;                    // faces no curved triangle claimed (before merging into neighbours)
+  int unassigned_faces = 0;                   // faces left with patch −1 at the end
+  int failed_patches = 0;                     // dropped centroids: circle patch not mappable, or left empty
+};
+
+// Partition of the mesh into curved triangles between the seeds. Throws std::invalid_argument on bad seeds or
+// a topology that does not match the mesh.
+Partition partition(const Mesh& m, const Topology& t, const std::vector<geodesic::SurfacePoint>& seeds,
+                    const PartitionOptions& o = {});
+
+// Topology of one patch (faces given as mesh face indices): χ = V − E + F and boundary loops. A topological
+// disk has χ = 1 and one boundary loop.
+struct PatchTopology {
+  long euler = 0;
+  int boundary_loops = 0;
+  bool disk() const { return euler == 1 && boundary_loops == 1; }
+};
+PatchTopology patch_topology(const Mesh& m, const std::vector<int>& faces);
+
+// Point location in a disk map: the local face containing uv point p (barycentric within −tol), or the face
+// with the largest minimum barycentric coordinate among the nearby ones. Built once per disk (uniform grid).
+class UVLocator {
+ public:
+  explicit UVLocator(const DiskMap& d);
+  // Returns the local face index and writes barycentric coordinates w.r.t. local_faces[f][0..2]; −1 if none.
+  int locate(const Eigen::Vector2d& p, Eigen::Vector3d& bary) const;
+ private:
+  const DiskMap& d_;
+  int n_ = 1;
+  double lo_ = -1.0, cell_ = 2.0;
+  std::vector<std::vector<int>> grid_;
+};
+
+// Surface point of uv point p in patch's disk: 3D position (barycentric on the located face).
+Vec3 map_to_surface(const Mesh& m, const DiskMap& d, const UVLocator& loc, const Eigen::Vector2d& p);
+
+// Writers (what a user looks at): mesh coloured by patch (Fig. 8.11 left), the Delaunay edges between seeds as
+// polylines drawn straight in the less distorted of the two adjacent parameterizations (Fig. 8.11),
+// patches.csv (face,patch) and a plain-text summary (seeds, virtual seeds, patches, uncovered faces).
+void write_partition_ply(const std::string& path, const Mesh& m, const Partition& p);
+void write_delaunay_edges_ply(const std::string& path, const Mesh& m, const Partition& p, int samples_per_edge = 16);
+void write_patches_csv(const std::string& path, const Partition& p);
+void write_partition_summary(const std::string& path, const Partition& p);
+
+}  // namespace umbi::partition

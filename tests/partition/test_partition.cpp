@@ -1,0 +1,362 @@
+// Partition into curved triangles (§8.3.2) and regular remeshing (§8.3.3).
+#include "geodesic/geodesic.hpp"
+#include "mesh/io.hpp"
+#include "mesh/random.hpp"
+#include "mesh/topology.hpp"
+#include "metrics/bvh.hpp"
+#include "partition/harmonic.hpp"
+#include "partition/partition.hpp"
+#include "remesh/remesh.hpp"
+#include "synthetic/synthetic.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <string>
+
+namespace {
+
+using namespace umbi;
+namespace geo = umbi::geodesic;
+namespace syn = umbi::synthetic;
+namespace part = umbi::partition;
+
+struct Case {
+  Mesh m;
+  Topology t;
+  std::vector<geo::SurfacePoint> seeds;
+  part::Partition p;
+  double seconds = 0;
+};
+
+Case run(Mesh m, int k, const part::PartitionOptions& o = {}) {
+  Case c;
+  c.m = std::move(m);
+  c.t = Topology::build(c.m);
+  const auto t0 = std::chrono::steady_clock::now();
+  c.seeds = geo::farthest_point_samples(c.m, c.t, k, geo::vertex_point(c.m, c.t, 0));
+  c.p = part::partition(c.m, c.t, c.seeds, o);
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return c;
+}
+
+Mesh surface(syn::Shape s, int nv) {
+  syn::SurfaceOptions o;
+  o.shape = s;
+  o.vertices = nv;
+  o.sampling = syn::Sampling::jittered;
+  return syn::make_surface(o);
+}
+
+std::string shared(const std::string& name) {
+#ifdef UMBI_TEST_SHARED_DATA
+  const std::string p = std::string(UMBI_TEST_SHARED_DATA) + "/" + name;
+  if (std::filesystem::exists(p)) return p;
+#endif
+  return {};
+}
+
+// Every face in exactly one patch; counts of non-disk and non-bijective patches.
+struct Check {
+  int non_disk = 0, non_bijective = 0, unassigned = 0;
+};
+Check check(const Case& c) {
+  Check k;
+  std::vector<int> count(c.m.nf(), 0);
+  for (std::size_t i = 0; i < c.p.patches.size(); ++i) {
+    const auto& P = c.p.patches[i];
+    for (int f : P.faces) {
+      ++count[f];
+      EXPECT_EQ(c.p.face_patch[f], static_cast<int>(i));
+    }
+    k.non_disk += !part::patch_topology(c.m, P.faces).disk();
+    k.non_bijective += !P.bijective;
+  }
+  for (int x : count) {
+    EXPECT_LE(x, 1);
+    k.unassigned += x == 0;
+  }
+  return k;
+}
+
+void report(const char* name, const Case& c, const Check& k) {
+  double ang = 0, area = 0;
+  for (const auto& P : c.p.patches) {
+    ang = std::max(ang, P.angle_distortion);
+    area = std::max(area, P.area_distortion);
+  }
+  std::printf("%-22s nv=%zu k=%zu virtual=%d patches=%zu failed=%d uncovered=%d unassigned=%d non_disk=%d "
+              "non_bijective=%d max_angle=%.3f max_area=%.3f  %.2fs\n",
+              name, c.m.nv(), c.seeds.size(), c.p.virtual_seeds, c.p.patches.size(), c.p.failed_patches,
+              c.p.uncovered_faces, k.unassigned, k.non_disk, k.non_bijective, ang, area, c.seconds);
+}
+
+TEST(Harmonic, PlanarDiskMapsToScaledIdentity) {
+  // A flat disk of radius ρ: the identity / ρ is harmonic and sends the boundary to the unit circle, so the
+  // harmonic map is within the boundary's arc-length discretisation of it (up to a rotation): |uv| ≈ |p| / ρ.
+  syn::SurfaceOptions so;
+  so.shape = syn::Shape::plane;
+  so.vertices = 4000;
+  so.sampling = syn::Sampling::regular;  // no obtuse triangles: the weight clamp is inactive
+  const Mesh m = syn::make_surface(so);
+  const double rho = 0.8;
+  std::vector<int> faces;
+  for (std::size_t f = 0; f < m.nf(); ++f) {
+    const Vec3 b = (m.V[m.F[f][0]] + m.V[m.F[f][1]] + m.V[m.F[f][2]]) / 3.0;
+    if (b.head<2>().norm() < rho) faces.push_back(static_cast<int>(f));
+  }
+  const part::DiskMap d = part::harmonic_disk_map(m, faces);
+  ASSERT_TRUE(d.ok) << d.reason;
+  EXPECT_EQ(d.boundary_loops, 1);
+  EXPECT_EQ(d.flipped, 0);
+  // Boundary vertices sit within an edge of the circle |p| = ρ (the cut is jagged) and go exactly to |uv| = 1,
+  // so the radial error is bounded by a few edge lengths / ρ.
+  const double h = mean_edge_length(m);
+  double err = 0;
+  for (std::size_t i = 0; i < d.vertices.size(); ++i)
+    err = std::max(err, std::abs(d.uv[i].norm() - m.V[d.vertices[i]].head<2>().norm() / rho));
+  std::printf("planar disk: max | |uv| - |p|/rho | = %.4f (h/rho = %.4f)\n", err, h / rho);
+  EXPECT_LT(err, 2.0 * h / rho);
+  const auto sv = part::face_singular_values(m, d);
+  // Faces along the jagged cut (ears with three vertices on the circle) are slivers by construction; the
+  // interior (two edge lengths inside the cut) must be nearly conformal: area-weighted σ1/σ2 and σ1σ2 ≈ 1.
+  double ang = 0, area = 0, wsum = 0;
+  for (std::size_t i = 0; i < sv.size(); ++i) {
+    bool interior = true;
+    for (int c = 0; c < 3; ++c) interior = interior && m.V[m.F[d.faces[i]][c]].head<2>().norm() < rho - 2 * h;
+    if (!interior) continue;
+    const double a = face_area(m, d.faces[i]);
+    ang += a * sv[i].x() / sv[i].y();
+    area += a * sv[i].x() * sv[i].y();
+    wsum += a;
+  }
+  std::printf("planar disk interior: mean sigma1/sigma2 = %.4f, mean sigma1*sigma2 = %.4f\n", ang / wsum, area / wsum);
+  EXPECT_LT(ang / wsum, 1.1);
+  EXPECT_NEAR(area / wsum, 1.0, 0.2);
+}
+
+TEST(Harmonic, RejectsAHandle) {
+  const Mesh m = surface(syn::Shape::torus, 2000);
+  std::vector<int> all(m.nf());
+  std::iota(all.begin(), all.end(), 0);
+  const part::DiskMap d = part::harmonic_disk_map(m, all);
+  EXPECT_FALSE(d.ok);
+}
+
+TEST(Partition, SphereEulerDisksBijective) {
+  const int k = 20;
+  const Case c = run(surface(syn::Shape::sphere, 10000), k);
+  const Check ck = check(c);
+  report("sphere", c, ck);
+  EXPECT_EQ(c.p.virtual_seeds, 0);
+  EXPECT_EQ(static_cast<int>(c.p.patches.size()), 2 * k - 4);
+  EXPECT_EQ(ck.unassigned, 0);
+  EXPECT_EQ(ck.non_disk, 0);
+  EXPECT_EQ(ck.non_bijective, 0);
+}
+
+TEST(Partition, TorusEuler) {
+  const int k = 30;
+  const Case c = run(surface(syn::Shape::torus, 10000), k);
+  const Check ck = check(c);
+  report("torus", c, ck);
+  EXPECT_EQ(static_cast<int>(c.p.seeds.size() * 2), static_cast<int>(c.p.patches.size()));  // 2k − 4 + 4g, g = 1
+  EXPECT_EQ(ck.unassigned, 0);
+  EXPECT_EQ(ck.non_disk, 0);
+  EXPECT_EQ(ck.non_bijective, 0);
+}
+
+TEST(Partition, RealMeshesCoverageGenusBijectivity) {
+  // Genus 0 (spot, bunny, max-planck, hand-small, fandisk), 1 (rocker-arm), 4 (fertility).
+  struct M { const char* file; int k; };
+  const M list[] = {{"spot.obj", 30}, {"rocker-arm.obj", 30}, {"fertility.off", 60}, {"bunny-libigl.off", 30},
+                    {"max-planck-decimated.obj", 30}, {"hand-small.off", 30}, {"fandisk.obj", 30}};
+  int done = 0;
+  for (const M& mm : list) {
+    const std::string path = shared(mm.file);
+    if (path.empty()) continue;
+    const Case c = run(load_mesh(path).mesh, mm.k);
+    const Check ck = check(c);
+    report(mm.file, c, ck);
+    const TopologySummary ts = summarize_topology(c.m, c.t);
+    std::printf("   genus=%d boundary_loops=%d components=%d euler_expected=%d\n", ts.genus, ts.boundary_loops,
+                ts.components, static_cast<int>(2 * c.p.seeds.size()) - 4 + 4 * ts.genus);
+    EXPECT_EQ(ck.unassigned, 0) << mm.file;
+    EXPECT_EQ(c.p.unassigned_faces, 0) << mm.file;
+    EXPECT_EQ(ck.non_bijective, 0) << mm.file;
+    // Euler (2k − 4 + 4g curved triangles, k counting virtual seeds): exact where the Voronoi diagram is clean,
+    // within 10 % where thin parts make junctions merge (measured: fertility 126 vs 136, hand-small 57 vs 62).
+    const double expected = 2.0 * static_cast<double>(c.p.seeds.size()) - 4 + 4 * ts.genus;
+    EXPECT_NEAR(static_cast<double>(c.p.patches.size()), expected, 0.1 * expected) << mm.file;
+    // Curved triangles are topological disks (measured: at most 2 exceptions per mesh, merged pieces).
+    EXPECT_LE(ck.non_disk, 2) << mm.file;
+    ++done;
+  }
+  if (done == 0) GTEST_SKIP() << "shared meshes not found";
+}
+
+TEST(Partition, HorseEveryHarmonicMapBijectiveAndFullCoverage) {
+  const std::string path = shared("horse.off");
+  if (path.empty()) GTEST_SKIP() << "horse.off not found";
+  const Case c = run(load_mesh(path).mesh, 30);
+  const Check ck = check(c);
+  report("horse.off", c, ck);
+  EXPECT_EQ(ck.non_bijective, 0);
+  EXPECT_EQ(ck.unassigned, 0);
+  EXPECT_EQ(c.p.unassigned_faces, 0);
+}
+
+// ---- reorder invariance -------------------------------------------------------------------------------------
+
+struct Reordered {
+  Mesh mesh;
+  std::vector<int> vmap, fmap, rot;  // new index of old vertex/face; face f's vertex c is old vertex (c + rot) % 3
+};
+Reordered reorder(const Mesh& m, std::uint64_t seed) {
+  Rng rng(seed);
+  auto perm = [&](std::size_t n) {
+    std::vector<int> p(n);
+    std::iota(p.begin(), p.end(), 0);
+    for (std::size_t i = n; i > 1; --i) std::swap(p[i - 1], p[rng.below(i)]);
+    return p;
+  };
+  Reordered r;
+  r.vmap = perm(m.nv());
+  r.fmap = perm(m.nf());
+  r.mesh.V.resize(m.nv());
+  for (std::size_t v = 0; v < m.nv(); ++v) r.mesh.V[r.vmap[v]] = m.V[v];
+  r.mesh.F.resize(m.nf());
+  r.rot.resize(m.nf());
+  for (std::size_t f = 0; f < m.nf(); ++f) {
+    const int k = static_cast<int>(rng.below(3));
+    r.rot[f] = k;
+    for (int c = 0; c < 3; ++c) r.mesh.F[r.fmap[f]][c] = r.vmap[m.F[f][(c + k) % 3]];
+  }
+  return r;
+}
+
+void expect_same_partition_after_reorder(const Mesh& m, int k, const char* name) {
+  const Case a = run(m, k);
+  const Reordered r = reorder(a.m, 12345);
+  const Topology t2 = Topology::build(r.mesh);
+  std::vector<geo::SurfacePoint> s2;
+  for (const auto& s : a.p.seeds) {  // the same seeds (virtual ones included, so no round is re-decided)
+    geo::SurfacePoint q;
+    q.face = r.fmap[s.face];
+    for (int c = 0; c < 3; ++c) q.barycentric[c] = s.barycentric[(c + r.rot[s.face]) % 3];
+    s2.push_back(q);
+  }
+  part::PartitionOptions o;
+  o.max_virtual_rounds = 0;
+  const part::Partition b = part::partition(r.mesh, t2, s2, o);
+  part::Partition a0 = part::partition(a.m, a.t, a.p.seeds, o);
+  ASSERT_EQ(a0.patches.size(), b.patches.size()) << name;
+  int differ = 0;
+  for (std::size_t f = 0; f < a.m.nf(); ++f) differ += a0.face_patch[f] != b.face_patch[r.fmap[f]];
+  EXPECT_EQ(differ, 0) << name;
+  // Bit-identical remeshed vertices (canonical lattice order), hence identical watermark carriers.
+  const auto ra = remesh::remesh(a.m, a0), rb = remesh::remesh(r.mesh, b);
+  std::size_t diff_v = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i)
+    for (std::size_t v = 0; v < ra[i].mesh.nv(); ++v) diff_v += ra[i].mesh.V[v] != rb[i].mesh.V[v];
+  EXPECT_EQ(diff_v, 0u) << name;
+  std::printf("%s reorder: %zu patches, %d faces differ, %zu remeshed vertices differ\n", name, b.patches.size(),
+              differ, diff_v);
+}
+
+TEST(Partition, ReorderGivesTheSamePartitionAndRemesh) {
+  expect_same_partition_after_reorder(surface(syn::Shape::blob, 6000), 24, "blob");
+  const std::string path = shared("spot.obj");
+  if (!path.empty()) expect_same_partition_after_reorder(load_mesh(path).mesh, 30, "spot");
+}
+
+TEST(Partition, SameResultAtOneAndTwoThreads) {
+  const Mesh m = surface(syn::Shape::blob, 6000);
+  const Topology t = Topology::build(m);
+  const auto seeds = geo::farthest_point_samples(m, t, 24, geo::vertex_point(m, t, 0));
+  part::Partition a, b;
+  std::vector<remesh::RemeshedPatch> ra, rb;
+  {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
+    a = part::partition(m, t, seeds);
+    ra = remesh::remesh(m, a);
+  }
+  {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
+    b = part::partition(m, t, seeds);
+    rb = remesh::remesh(m, b);
+  }
+  EXPECT_EQ(a.face_patch, b.face_patch);
+  ASSERT_EQ(ra.size(), rb.size());
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    EXPECT_EQ(ra[i].mesh.V, rb[i].mesh.V) << "patch " << i;
+    EXPECT_EQ(ra[i].hausdorff, rb[i].hausdorff) << "patch " << i;
+  }
+}
+
+// ---- remeshing ----------------------------------------------------------------------------------------------
+
+TEST(Remesh, RegularTriangleCountsAndOrientation) {
+  for (int L = 0; L <= 5; ++L) {
+    const Mesh t = remesh::regular_triangle(L);
+    const std::size_t n = (1u << L);
+    EXPECT_EQ(t.nv(), (n + 1) * (n + 2) / 2);
+    EXPECT_EQ(t.nf(), n * n);
+    double area = 0;
+    for (std::size_t f = 0; f < t.nf(); ++f) {
+      const Vec3 nrm = face_normal_area(t, f);
+      EXPECT_GT(nrm.z(), 0) << "L=" << L << " face " << f;
+      area += face_area(t, f);
+    }
+    EXPECT_NEAR(area, 0.5, 1e-12);
+    EXPECT_EQ(summarize_topology(t, Topology::build(t)).euler_characteristic, 1);
+  }
+  EXPECT_THROW(remesh::regular_triangle(-1), std::invalid_argument);
+}
+
+double expect_remesh_accuracy(const Case& c, const char* name, double max_percent) {
+  const auto r = remesh::remesh(c.m, c.p);
+  EXPECT_EQ(r.size(), c.p.patches.size());
+  if (r.empty()) return 0.0;
+  const double diag = bbox_diagonal(c.m);
+  double hmax = 0;
+  int flipped = 0, within = 0;
+  const metrics::TriangleBVH bvh(c.m);
+  for (const auto& x : r) {
+    hmax = std::max(hmax, x.hausdorff);
+    within += x.hausdorff <= 0.002 * diag;
+    EXPECT_EQ(x.mesh.nv(), 153u);  // (2^4 + 1)(2^4 + 2)/2
+    // Orientation kept: each remeshed triangle faces the same way as the surface under its centroid.
+    for (std::size_t f = 0; f < x.mesh.nf(); ++f) {
+      const Vec3 n = face_normal_area(x.mesh, f);
+      const Vec3 q = (x.mesh.V[x.mesh.F[f][0]] + x.mesh.V[x.mesh.F[f][1]] + x.mesh.V[x.mesh.F[f][2]]) / 3.0;
+      flipped += n.dot(face_normal_area(c.m, bvh.closest(q).face)) <= 0;
+    }
+  }
+  const double frac = static_cast<double>(within) / static_cast<double>(r.size());
+  std::printf("%s remesh L=4: max Hausdorff %.4g %% of diagonal, patches within 0.2 %%: %.1f %%, flipped remeshed "
+              "triangles %d\n", name, 100 * hmax / diag, 100 * frac, flipped);
+  EXPECT_LT(hmax, max_percent / 100.0 * diag) << name;
+  return frac;
+}
+
+TEST(Remesh, HausdorffAtLevel4) {
+  const Case s = run(surface(syn::Shape::sphere, 10000), 40);
+  expect_remesh_accuracy(s, "sphere", 0.2);
+  for (const char* name : {"spot.obj", "max-planck-decimated.obj", "bunny-libigl.off"}) {
+    const std::string path = shared(name);
+    if (path.empty()) continue;
+    const Case c = run(load_mesh(path).mesh, 40);
+    // Known gap (see the report): on real meshes only part of the patches meet 0.2 % at L = 4 (measured with
+    // k = 40: spot 75 %, max-planck 71 %, bunny 52 %; max 1.7 %, 0.71 %, 6.6 %), the misses being patches whose
+    // harmonic map crushes a protrusion (area distortion up to 10^3). Guarded so that it cannot get worse.
+    const double frac = expect_remesh_accuracy(c, name, 8.0);
+    EXPECT_GE(frac, 0.45) << name;
+  }
+}
+
+}  // namespace
