@@ -29,19 +29,6 @@ std::vector<std::string> data_roots(const std::vector<std::string>& flags, const
   return roots;
 }
 
-namespace {
-Schema schema_with_pipelines(Application& app) {
-  Schema s = app.schema;
-  s.pipeline_names.clear();
-  for (const auto& [n, p] : app.pipelines) s.pipeline_names.push_back(n);
-  s.pipeline_parameters = [&app](const std::string& name) -> const std::vector<ParamSpec>* {
-    auto it = app.pipelines.find(name);
-    return it == app.pipelines.end() ? nullptr : &it->second.parameters;
-  };
-  return s;
-}
-}  // namespace
-
 int run_cli(Application& app, int argc, char** argv) {
   CLI::App cli{app.description, app.name};
   cli.require_subcommand(1);
@@ -91,7 +78,7 @@ int run_cli(Application& app, int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
 
-  const Schema schema = schema_with_pipelines(app);
+  const Schema schema = application_schema(app);
   try {
     if (*run) {
       if (!shard.empty()) {

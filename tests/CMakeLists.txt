@@ -1,10 +1,22 @@
 include(GoogleTest)
+# The shared mesh collection for the tests: the first UMBI_DATA entry holding SOURCES.md at configure time,
+# else ../shared/data/meshes beside the checkout (CI's layout). Tests that need it skip when it is missing.
+set(UMBI_TEST_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data/meshes")
+if(DEFINED ENV{UMBI_DATA})
+  string(REPLACE ":" ";" _umbi_roots "$ENV{UMBI_DATA}")
+  foreach(_root ${_umbi_roots})
+    if(EXISTS "${_root}/SOURCES.md")
+      set(UMBI_TEST_SHARED_DATA "${_root}")
+      break()
+    endif()
+  endforeach()
+endif()
 # umbi_add_test(name SOURCES a.cpp b.cpp LIBS lib...) — one gtest executable, cases discovered for CTest.
 function(umbi_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main umbi_warnings)
-  target_compile_definitions(${name} PRIVATE UMBI_TEST_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data/meshes"
+  target_compile_definitions(${name} PRIVATE UMBI_TEST_SHARED_DATA="${UMBI_TEST_SHARED_DATA}"
                                              UMBI_BINARY="$<TARGET_FILE:umbibatch>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

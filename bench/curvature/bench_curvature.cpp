@@ -31,7 +31,7 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 std::string default_mesh() {
-  for (const std::string& p : {std::string(UMBI_DEFAULT_DATA_DIR) + "/bunny00.off", std::string("/tmp/cgaldata/data/meshes/bunny00.off")})
+  for (const std::string& p : {std::string(UMBI_DEFAULT_DATA_DIR) + "/bunny00.off"})
     if (std::filesystem::exists(p)) return p;
   return std::string(UMBI_DEFAULT_DATA_DIR) + "/bunny00.off";
 }

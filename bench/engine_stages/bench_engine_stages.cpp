@@ -47,9 +47,7 @@ constexpr std::uint64_t kSeed = 20260613;  // one fixed seed: every run attacks 
 std::string choose_mesh(int argc, char** argv) {
   if (argc > 1) return argv[1];
   if (const char* env = std::getenv("UMBI_BENCH_MESH"); env && *env) return env;
-  for (const std::string& p : {std::string(UMBI_DEFAULT_DATA_DIR) + "/bunny00.off",
-                               std::string("/tmp/cgaldata/data/meshes/bunny00.off")})
-    if (std::filesystem::exists(p)) return p;
+  if (const std::string p = std::string(UMBI_DEFAULT_DATA_DIR) + "/bunny00.off"; std::filesystem::exists(p)) return p;
   return std::string(UMBI_SHARED_DATA) + "/horse.off";
 }
 

@@ -22,22 +22,16 @@
 #include <string>
 #include <vector>
 
+#include "../proc_stats.hpp"
+
 using namespace umbi;
 namespace geo = umbi::geodesic;
 namespace part = umbi::partition;
 
 namespace {
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-long status_kb(const char* key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::string k = std::string(key) + ":";
-  while (std::getline(in, line))
-    if (line.rfind(k, 0) == 0) return std::atol(line.c_str() + k.size());
-  return -1;
-}
-void reset_peak() { std::ofstream("/proc/self/clear_refs") << "5"; }
+using umbi::bench::now;
+using umbi::bench::reset_peak;
+using umbi::bench::status_kb;
 
 struct Step {
   double seconds;

@@ -4,7 +4,7 @@
 //   bench_umbilics [ellipsoids] [meshes] [repeat] [--data DIR] [--mesh FILE]...
 //
 // Without a section, runs all three. Meshes are looked up in --data DIR, UMBI_DEFAULT_DATA_DIR,
-// /tmp/cgaldata/data/meshes (bunny00, hand, man from libcgal-demo) and UMBI_SHARED_DATA.
+// UMBI_DEFAULT_DATA_DIR (bunny00, hand, man from libcgal-demo, fetched by ./umbi) and UMBI_SHARED_DATA.
 #include "umbilics/umbilics.hpp"
 
 #include "attacks/attacks.hpp"
@@ -245,7 +245,6 @@ int main(int argc, char** argv) {
   }
   if (!do_ell && !do_mesh && !do_rep) do_ell = do_mesh = do_rep = true;
   g_dirs.push_back(UMBI_DEFAULT_DATA_DIR);
-  g_dirs.push_back("/tmp/cgaldata/data/meshes");
   g_dirs.push_back(UMBI_SHARED_DATA);
   std::printf("bench_umbilics: %d threads\n", tbb::info::default_concurrency());
   if (do_ell) ellipsoids();

@@ -1,5 +1,6 @@
 // The application's pipelines end to end on analytic surfaces: properties any correct run must have.
 #include "engine/csv.hpp"
+#include "engine/merge.hpp"
 #include "engine/runner.hpp"
 #include "pipelines/pipelines.hpp"
 
@@ -18,9 +19,7 @@ struct Ran {
 
 Ran run(const std::string& yaml, const std::string& tag, int threads = 2) {
   auto app = umbi::app::make_application();
-  engine::Schema schema = app.schema;
-  for (const auto& [n, p] : app.pipelines) schema.pipeline_names.push_back(n);
-  schema.pipeline_parameters = [&app](const std::string& n) { return &app.pipelines.at(n).parameters; };
+  const engine::Schema schema = engine::application_schema(app);
   const auto x = engine::load_experiment(engine::ConfigNode::load_string(yaml, tag + ".yaml"), schema);
   engine::RunSettings s;
   s.output = (fs::temp_directory_path() / ("umbi_pipe_" + tag + "_" + std::to_string(::getpid()))).string();

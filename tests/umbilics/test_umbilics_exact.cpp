@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -144,7 +146,9 @@ TEST(PoincareHopf, HoldsForRandomFieldsOnClosedMeshes) {
 // A real mesh whose area-weighted normals fold some one-rings over (max-planck-decimated: 68 vertices):
 // those vertices switch to intrinsic angles and Poincaré–Hopf still holds exactly for a random field.
 TEST(PoincareHopf, HoldsOnRealMeshWithFoldedOneRings) {
-  const Mesh m = load_mesh(std::string(UMBI_TEST_SHARED_DATA) + "/max-planck-decimated.obj").mesh;
+  const std::string path = std::string(UMBI_TEST_SHARED_DATA) + "/max-planck-decimated.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared mesh collection not found: " << path;
+  const Mesh m = load_mesh(path).mesh;
   for (std::uint64_t seed : {1u, 2u}) {
     const ScaleUmbilics s = detect(m, random_field(m, seed));
     EXPECT_EQ(s.euler_characteristic, 2);
