@@ -139,3 +139,20 @@ TEST(Cli, ValidatePrintsTheGrid) {
   ASSERT_EQ(run({"validate", cfg}, &out), 0) << out;
   EXPECT_NE(out.find("= 36 cells"), std::string::npos) << out;
 }
+
+TEST(Cli, InfoAndAttackOnOneFile) {
+  const auto good = write("tetra.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const auto bad = write("garbage.off", "OFF\n4 4 0\n0 0 0\n1 0\n");
+  std::string out;
+  EXPECT_EQ(run({"info", good}, &out), 0) << out;
+  EXPECT_NE(out.find("4 vertices"), std::string::npos) << out;
+  EXPECT_NE(out.find("chi = 2"), std::string::npos) << out;
+  EXPECT_EQ(run({"info", bad}, &out), 1) << out;
+  EXPECT_NE(out.find("garbage.off"), std::string::npos) << out;
+  const std::string moved = (kTmp / "moved.off").string();
+  EXPECT_EQ(run({"attack", good, moved, "--type", "noise", "--strength", "1", "--seed", "5"}, &out), 0) << out;
+  EXPECT_TRUE(fs::exists(moved));
+  EXPECT_NE(out.find("rms_diag="), std::string::npos) << out;
+  EXPECT_EQ(run({"attack", good, moved, "--type", "noise"}, &out), 2) << "noise needs --strength: " << out;
+  EXPECT_EQ(run({"attack", good, moved, "--type", "melt", "--strength", "1"}, &out), 2) << out;
+}
