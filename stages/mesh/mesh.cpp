@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <limits>
+#include <numeric>
 
 namespace umbi {
 
@@ -18,6 +20,44 @@ BBox bounding_box(const std::vector<Vec3>& points) {
     b.hi = b.hi.cwiseMax(p);
   }
   return b;
+}
+
+CanonicalMesh canonical_order(const Mesh& m) {
+  CanonicalMesh c;
+  const int nv = static_cast<int>(m.nv()), nf = static_cast<int>(m.nf());
+  c.vertex_original.resize(nv);
+  std::iota(c.vertex_original.begin(), c.vertex_original.end(), 0);
+  // Exact ties (duplicate positions) fall back to the input index: only those stay order-dependent.
+  std::sort(c.vertex_original.begin(), c.vertex_original.end(), [&m](int a, int b) {
+    const Vec3 &p = m.V[a], &q = m.V[b];
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    if (p.z() != q.z()) return p.z() < q.z();
+    return a < b;
+  });
+  std::vector<int> rank(nv);
+  for (int i = 0; i < nv; ++i) rank[c.vertex_original[i]] = i;
+  c.mesh.V.resize(nv);
+  for (int i = 0; i < nv; ++i) c.mesh.V[i] = m.V[c.vertex_original[i]];
+  std::vector<Face> rotated(nf);
+  std::vector<int> shift(nf);
+  for (int f = 0; f < nf; ++f) {
+    const Face t{rank[m.F[f][0]], rank[m.F[f][1]], rank[m.F[f][2]]};
+    const int k = t[0] < t[1] ? (t[0] < t[2] ? 0 : 2) : (t[1] < t[2] ? 1 : 2);
+    shift[f] = k;
+    rotated[f] = {t[k], t[(k + 1) % 3], t[(k + 2) % 3]};
+  }
+  c.face_original.resize(nf);
+  std::iota(c.face_original.begin(), c.face_original.end(), 0);
+  std::sort(c.face_original.begin(), c.face_original.end(),
+            [&rotated](int a, int b) { return rotated[a] != rotated[b] ? rotated[a] < rotated[b] : a < b; });
+  c.mesh.F.resize(nf);
+  c.face_shift.resize(nf);
+  for (int f = 0; f < nf; ++f) {
+    c.mesh.F[f] = rotated[c.face_original[f]];
+    c.face_shift[f] = shift[c.face_original[f]];
+  }
+  return c;
 }
 
 double principal_diagonal(const Mesh& m) {

@@ -41,6 +41,18 @@ inline double bbox_diagonal(const Mesh& m) { return bounding_box(m).diagonal(); 
 // unchanged by a rotation, so scales and distances in "% of the diagonal" mean the same after an RST attack.
 double principal_diagonal(const Mesh& m);
 
+// A vertex and face order that depends on the geometry only: vertices sorted by position (x, then y, then z),
+// each face rotated to start at its smallest vertex (orientation kept), faces sorted by their vertex triples.
+// Running a stage on `mesh` instead of the input makes its result exactly — bit for bit — independent of the
+// input's vertex and face order (the `reorder` attack), floating-point summation order included.
+struct CanonicalMesh {
+  Mesh mesh;
+  std::vector<int> vertex_original;  // canonical vertex i is input vertex vertex_original[i]
+  std::vector<int> face_original;    // canonical face f is input face face_original[f] ...
+  std::vector<int> face_shift;       // ... whose corner k is input corner (k + face_shift[f]) % 3
+};
+CanonicalMesh canonical_order(const Mesh& m);
+
 // Unnormalised face normal (twice the area times the unit normal).
 Vec3 face_normal_area(const Mesh& m, std::size_t f);
 double face_area(const Mesh& m, std::size_t f);

@@ -130,8 +130,8 @@ int run_umbilics(const UmbilicsCmd& c) {
   const auto selected = umbilics::select_robust(*pm.mesh, scales, o.select);
   std::filesystem::create_directories(c.out);
   const std::string dir = c.out + "/";
-  umbilics::write_umbilics_csv(dir + "umbilics.csv", selected);
-  umbilics::write_umbilics_raw_csv(dir + "umbilics_raw.csv", scales);
+  umbilics::write_umbilics_csv(dir + "umbilics.csv", in_input_order(pm, selected));
+  umbilics::write_umbilics_raw_csv(dir + "umbilics_raw.csv", in_input_order(pm, scales));
   umbilics::write_umbilics_ply(dir + "umbilics.ply", selected);
   // Curvature index (Fig 8.2) at the scale closest to 1 % of the diagonal.
   std::size_t best = 0;

@@ -49,8 +49,8 @@ engine::PipelineDecl features_pipeline() {
          const auto dir = std::filesystem::path(engine::output_folder(*c.experiment, *c.settings)) / "artefacts" /
                           (c.dataset->name + "-" + c.key.substr(0, 6));
          std::filesystem::create_directories(dir);
-         umbilics::write_umbilics_csv((dir / "umbilics.csv").string(), sel.selected);
-         umbilics::write_umbilics_raw_csv((dir / "umbilics_raw.csv").string(), sel.scales);
+         umbilics::write_umbilics_csv((dir / "umbilics.csv").string(), in_input_order(pm, sel.selected));
+         umbilics::write_umbilics_raw_csv((dir / "umbilics_raw.csv").string(), in_input_order(pm, sel.scales));
          umbilics::write_umbilics_ply((dir / "umbilics.ply").string(), sel.selected);
          const auto field = pm.estimator->at_radius(0.01 * pm.diagonal);
          umbilics::write_curvature_index_ply((dir / "curvature_index.ply").string(), *pm.mesh, field);

@@ -63,12 +63,35 @@ umbilics::UmbilicsOptions umbilic_options(const engine::ParamSet& p) {
 
 PreparedMesh prepare_mesh(const Mesh& m) {
   PreparedMesh p;
-  p.mesh = std::make_shared<const Mesh>(m);
+  auto canonical = std::make_shared<CanonicalMesh>(canonical_order(m));
+  p.mesh = std::make_shared<const Mesh>(std::move(canonical->mesh));
+  canonical->mesh = Mesh{};
+  p.order = std::move(canonical);
   p.topology = std::make_shared<const Topology>(Topology::build(*p.mesh));
   p.euler = summarize_topology(*p.mesh, *p.topology).euler_characteristic;
   p.estimator = std::make_shared<const curvature::MultiScaleEstimator>(*p.mesh, *p.topology);
   p.diagonal = p.estimator->diagonal();
   return p;
+}
+
+std::vector<umbilics::Umbilic> in_input_order(const PreparedMesh& pm, std::vector<umbilics::Umbilic> u) {
+  for (auto& x : u) {
+    if (x.triangle < 0) continue;
+    const int shift = pm.order->face_shift[x.triangle];
+    Vec3 b;
+    for (int k = 0; k < 3; ++k) b[(k + shift) % 3] = x.barycentric[k];
+    x.barycentric = b;
+    x.triangle = pm.order->face_original[x.triangle];
+  }
+  return u;
+}
+
+std::vector<umbilics::ScaleUmbilics> in_input_order(const PreparedMesh& pm, std::vector<umbilics::ScaleUmbilics> s) {
+  for (auto& x : s) {
+    x.raw = in_input_order(pm, std::move(x.raw));
+    x.simplified = in_input_order(pm, std::move(x.simplified));
+  }
+  return s;
 }
 
 double SelectedUmbilics::max_abs_residual() const {

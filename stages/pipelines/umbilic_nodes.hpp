@@ -20,15 +20,20 @@ umbilics::UmbilicsOptions umbilic_options(const engine::ParamSet& p);
 curvature::FilterOptions filter_options(const engine::ParamSet& p);  // filter.*
 umbilics::SelectOptions select_options(const engine::ParamSet& p);   // umbilics.*
 
-// Per-mesh state shared by the scale nodes.
+// Per-mesh state shared by the scale nodes. The chain runs on the mesh in canonical order (mesh.hpp:
+// canonical_order), so that its results do not depend on the input's vertex and face order at all.
 struct PreparedMesh {
-  std::shared_ptr<const Mesh> mesh;
+  std::shared_ptr<const Mesh> mesh;  // canonical order
+  std::shared_ptr<const CanonicalMesh> order;
   std::shared_ptr<const Topology> topology;
   std::shared_ptr<const curvature::MultiScaleEstimator> estimator;
   long euler = 0;
   double diagonal = 0;
 };
 PreparedMesh prepare_mesh(const Mesh& m);
+// Umbilics of the chain with their triangle and barycentric coordinates in the input mesh's order.
+std::vector<umbilics::Umbilic> in_input_order(const PreparedMesh& pm, std::vector<umbilics::Umbilic> u);
+std::vector<umbilics::ScaleUmbilics> in_input_order(const PreparedMesh& pm, std::vector<umbilics::ScaleUmbilics> s);
 
 struct SelectedUmbilics {
   std::vector<umbilics::ScaleUmbilics> scales;

@@ -1,3 +1,3 @@
 umbi_add_test(test_mesh
-  SOURCES test_io_errors.cpp test_io_detect.cpp test_io_roundtrip.cpp test_topology.cpp test_shared_meshes.cpp
+  SOURCES test_io_errors.cpp test_io_detect.cpp test_io_roundtrip.cpp test_topology.cpp test_shared_meshes.cpp test_canonical.cpp
   LIBS umbi_mesh)
