@@ -19,6 +19,30 @@
 namespace umbi::umbilics {
 namespace {
 
+// Closest point to `target` on the faces around `region` (face, clamped barycentric).
+bool project_to_faces(const Mesh& m, const Topology& t, const std::vector<int>& region, const Vec3& target, int& bf,
+                      Vec3& bl) {
+  double best = INFINITY;
+  bf = -1;
+  for (int v : region)
+    for (int k = t.vf_offset[v]; k < t.vf_offset[v + 1]; ++k) {
+      const int f = t.vf[k];
+      const Vec3 a = m.V[m.F[f][0]], b = m.V[m.F[f][1]], c = m.V[m.F[f][2]];
+      const Vec3 n = (b - a).cross(c - a);
+      const double n2 = n.squaredNorm();
+      if (!(n2 > 0)) continue;
+      const Vec3 q = target - n.dot(target - a) / n2 * n;
+      Vec3 l((b - q).cross(c - q).dot(n) / n2, (c - q).cross(a - q).dot(n) / n2, 0);
+      l.z() = 1 - l.x() - l.y();
+      l = l.cwiseMax(0.0);
+      l /= l.sum();
+      const double dist = (l.x() * a + l.y() * b + l.z() * c - target).squaredNorm();
+      if (dist < best || (dist == best && f < bf)) best = dist, bf = f, bl = l;
+    }
+  return bf >= 0;
+}
+
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
@@ -197,26 +221,9 @@ void refine_umbilic(const Mesh& m, const Topology& t, const std::vector<VertexFr
   eval(p, val, J);
   // Back onto the mesh: closest point among the region's faces to p0 + R(x e1 + y e2).
   const Vec3 target = p0 + R * (p.x() * e1 + p.y() * e2);
-  double best = INFINITY;
   int bf = -1;
   Vec3 bl;
-  for (int v : region)
-    for (int k = t.vf_offset[v]; k < t.vf_offset[v + 1]; ++k) {
-      const int f = t.vf[k];
-      const Vec3 a = m.V[m.F[f][0]], b = m.V[m.F[f][1]], c = m.V[m.F[f][2]];
-      // Closest point of the triangle's plane, then clamp barycentrics (adequate near the surface).
-      const Vec3 n = (b - a).cross(c - a);
-      const double n2 = n.squaredNorm();
-      if (!(n2 > 0)) continue;
-      const Vec3 q = target - n.dot(target - a) / n2 * n;
-      Vec3 l((b - q).cross(c - q).dot(n) / n2, (c - q).cross(a - q).dot(n) / n2, 0);
-      l.z() = 1 - l.x() - l.y();
-      l = l.cwiseMax(0.0);
-      l /= l.sum();
-      const Vec3 pt = l.x() * a + l.y() * b + l.z() * c;
-      const double dist = (pt - target).squaredNorm();
-      if (dist < best || (dist == best && f < bf)) best = dist, bf = f, bl = l;
-    }
+  project_to_faces(m, t, region, target, bf, bl);
   if (bf < 0) return;
   constexpr double kInside = 1e-6;
   bl = bl.cwiseMax(kInside);
@@ -574,28 +581,6 @@ std::vector<int> disc_region(const Mesh& m, const Topology& t, const std::vector
   return region;
 }
 
-// Closest point to `target` on the faces around `region` (face, clamped barycentric).
-bool project_to_faces(const Mesh& m, const Topology& t, const std::vector<int>& region, const Vec3& target, int& bf,
-                      Vec3& bl) {
-  double best = INFINITY;
-  bf = -1;
-  for (int v : region)
-    for (int k = t.vf_offset[v]; k < t.vf_offset[v + 1]; ++k) {
-      const int f = t.vf[k];
-      const Vec3 a = m.V[m.F[f][0]], b = m.V[m.F[f][1]], c = m.V[m.F[f][2]];
-      const Vec3 n = (b - a).cross(c - a);
-      const double n2 = n.squaredNorm();
-      if (!(n2 > 0)) continue;
-      const Vec3 q = target - n.dot(target - a) / n2 * n;
-      Vec3 l((b - q).cross(c - q).dot(n) / n2, (c - q).cross(a - q).dot(n) / n2, 0);
-      l.z() = 1 - l.x() - l.y();
-      l = l.cwiseMax(0.0);
-      l /= l.sum();
-      const double dist = (l.x() * a + l.y() * b + l.z() * c - target).squaredNorm();
-      if (dist < best || (dist == best && f < bf)) best = dist, bf = f, bl = l;
-    }
-  return bf >= 0;
-}
 
 // SelectOptions::refine_edges: the umbilic of a degree-4 height-function fit. Returns false (u unchanged)
 // when the fit is under-determined, Newton fails, or the zero is far or of the other type.

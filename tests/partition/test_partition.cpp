@@ -10,6 +10,8 @@
 #include "synthetic/synthetic.hpp"
 
 #include <gtest/gtest.h>
+
+#include "../common/reorder.hpp"
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -212,32 +214,8 @@ TEST(Partition, HorseEveryHarmonicMapBijectiveAndFullCoverage) {
 
 // ---- reorder invariance -------------------------------------------------------------------------------------
 
-struct Reordered {
-  Mesh mesh;
-  std::vector<int> vmap, fmap, rot;  // new index of old vertex/face; face f's vertex c is old vertex (c + rot) % 3
-};
-Reordered reorder(const Mesh& m, std::uint64_t seed) {
-  Rng rng(seed);
-  auto perm = [&](std::size_t n) {
-    std::vector<int> p(n);
-    std::iota(p.begin(), p.end(), 0);
-    for (std::size_t i = n; i > 1; --i) std::swap(p[i - 1], p[rng.below(i)]);
-    return p;
-  };
-  Reordered r;
-  r.vmap = perm(m.nv());
-  r.fmap = perm(m.nf());
-  r.mesh.V.resize(m.nv());
-  for (std::size_t v = 0; v < m.nv(); ++v) r.mesh.V[r.vmap[v]] = m.V[v];
-  r.mesh.F.resize(m.nf());
-  r.rot.resize(m.nf());
-  for (std::size_t f = 0; f < m.nf(); ++f) {
-    const int k = static_cast<int>(rng.below(3));
-    r.rot[f] = k;
-    for (int c = 0; c < 3; ++c) r.mesh.F[r.fmap[f]][c] = r.vmap[m.F[f][(c + k) % 3]];
-  }
-  return r;
-}
+using umbi::testing::Reordered;
+using umbi::testing::reorder;
 
 void expect_same_partition_after_reorder(const Mesh& m, int k, const char* name) {
   const Case a = run(m, k);
