@@ -6,7 +6,7 @@ function(umbi_add_bench name)
   target_compile_definitions(${name} PRIVATE UMBI_DEFAULT_DATA_DIR="${UMBI_DEFAULT_DATA_DIR}"
                                              UMBI_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data/meshes")
 endfunction()
-foreach(area engine_stages curvature umbilics partition spectral)
+foreach(area engine_stages curvature umbilics partition spectral cho watermark)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -60,6 +60,18 @@ void bench_mesh(const std::string& path, int k, int level, const std::string& ou
   remesh::RemeshOptions ro;
   ro.level = level;
   const Step s_rem = measure([&] { r = remesh::remesh(m, p, ro); });
+  // What a caller that needs only the lattices pays (no Hausdorff diagnostics), and the partition without the
+  // coverage rounds (no virtual seeds) or with the chapter's literal circle-map lattices.
+  remesh::RemeshOptions rf = ro;
+  rf.hausdorff = false;
+  const Step s_rem_fast = measure([&] { (void)remesh::remesh(m, p, rf); });
+  part::PartitionOptions p0;
+  p0.max_virtual_rounds = 0;
+  part::Partition pz;
+  const Step s_part0 = measure([&] { pz = part::partition(m, t, seeds, p0); });
+  part::PartitionOptions pc;
+  pc.triangle_maps = false;
+  const Step s_partc = measure([&] { (void)part::partition(m, t, seeds, pc); });
   double hmax = 0, ang = 0, area = 0, hto = 0, hfrom = 0;
   int nonbij = 0, within = 0;
   for (const auto& x : r) {
@@ -79,7 +91,11 @@ void bench_mesh(const std::string& path, int k, int level, const std::string& ou
   std::printf("  partition           %7.3f s   peak %7.1f MB   = %.1f x propagate\n", s_part.seconds, s_part.peak_mb,
               s_part.seconds / std::max(s_vor.seconds, 1e-9));
   std::printf("  remesh L=%d          %7.3f s   peak %7.1f MB\n", level, s_rem.seconds, s_rem.peak_mb);
-  std::printf("  partition + remesh  %7.3f s\n", s_part.seconds + s_rem.seconds);
+  std::printf("  remesh, no Hausdorff %6.3f s   peak %7.1f MB\n", s_rem_fast.seconds, s_rem_fast.peak_mb);
+  std::printf("  partition + remesh  %7.3f s   (%.3f s without the Hausdorff diagnostics)\n",
+              s_part.seconds + s_rem.seconds, s_part.seconds + s_rem_fast.seconds);
+  std::printf("  partition, no virtual rounds %6.3f s (%zu patches); circle-map lattices %6.3f s\n", s_part0.seconds,
+              pz.patches.size(), s_partc.seconds);
   std::printf("  seeds %zu (virtual %d), patches %zu, failed %d, uncovered faces %d, unassigned %d, non-bijective %d\n",
               p.seeds.size(), p.virtual_seeds, p.patches.size(), p.failed_patches, p.uncovered_faces,
               p.unassigned_faces, nonbij);

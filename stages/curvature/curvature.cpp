@@ -7,10 +7,14 @@
 // The hierarchy does not depend on the radius, so it is built once and serves every scale (§8.2.4). Vertices
 // are taken in Morton order, in clusters of kClusterSize that share the upper levels of the traversal.
 //
-// Measured on bunny00 (loaded 2-core machine, process CPU): ~13 s for all 15 scales, 2/3 of it in the 8–32 %
-// scales, where ~900 triangles per vertex are cut by the sphere; about half the time is the exact clipping
-// of those, the rest the leaves along the sphere. Tried and found neutral (±5 %): leaves of 2 or 8, clusters of
-// 1/4/16 vertices.
+// Measured on bunny00 (one thread, process CPU, perf): 14.1 s for all 15 scales before the three changes
+// below, 10.0 s after, 2/3 of it in the 8–32 % scales. Over the 15 scales ~67M (vertex, triangle) pairs are
+// clipped exactly (~1 % of them turn out empty) and ~250M leaf boxes tested. The changes: (1) an exact
+// rejection of triangles whose corners are all outside (TriCorners::gap; the axis-aligned box test let the
+// whole band beside the sphere through to clipping), −14 %; (2) a series for the small arc angles instead of
+// libm's atan2 (arc_atan2, 11 % of the samples before); (3) the per-vertex pass leaf-major over clusters of
+// 16 (each leaf's triangles are reused from cache by the whole cluster), −10–15 %; clusters of 32 are slower.
+// Earlier, with vertex-major loops: leaves of 2 or 8 and clusters of 1/4/16 were neutral (±5 %).
 #include "curvature/curvature.hpp"
 
 #include <tbb/blocked_range.h>
@@ -217,6 +221,11 @@ struct NodeSums {
 };
 struct TriCorners {
   Vec3 p[3];
+  // Exact rejection of a triangle whose corners are all outside the ball: for p = Σ λ_i p_i in the triangle,
+  // |p − c|² = Σ λ_i |p_i − c|² − Σ_{i<j} λ_i λ_j |p_i − p_j|² ≥ min_i |p_i − c|² − max_ij |p_i − p_j|²/3
+  // (Σ_{i<j} λ_i λ_j ≤ 1/3), so min_i |p_i − c|² − gap > r² proves the triangle misses the ball. At radii of
+  // many edges this rejects nearly every triangle beside the sphere, which an axis-aligned box test does not.
+  double gap = 0;  // max_ij |p_i − p_j|² / 3, rounded up
 };
 struct TriData {
   // Fields in order of use: a triangle inside the ball reads the first cache line only.
@@ -228,7 +237,7 @@ struct TriData {
 };
 
 constexpr int kLeafSize = 4;
-constexpr std::size_t kClusterSize = 8;  // vertices sharing one traversal (see at_radius)
+constexpr std::size_t kClusterSize = 16;  // vertices sharing one traversal (see at_radius)
 
 #ifdef UMBI_CURV_STATS
 }  // namespace
@@ -238,6 +247,18 @@ namespace {
 #else
 #define UMBI_STAT(x) (void)0
 #endif
+
+// atan2(y, x), with a series for the small angles that dominate at large radii (an arc across one triangle
+// subtends ~ edge/ρ): for x > 0 and |y| ≤ x/8, atan(t) = t − t³/3 + … − t¹⁵/15 with t = y/x leaves a relative
+// error below t¹⁶/17 < 4e-16, i.e. rounding. libm's atan2 was 11 % of the whole stage.
+inline double arc_atan2(double y, double x) {
+  if (x > 0 && std::abs(y) <= 0.125 * x) {
+    const double t = y / x, u = t * t;
+    const double p = 1.0 - u * (1.0 / 3 - u * (1.0 / 5 - u * (1.0 / 7 - u * (1.0 / 9 - u * (1.0 / 11 - u * (1.0 / 13 - u * (1.0 / 15)))))));
+    return t * p;
+  }
+  return std::atan2(y, x);
+}
 
 // Area of triangle ∩ ball for a triangle cut by the sphere, walking the boundary of the (convex) intersection:
 // straight pieces along the triangle's edges and one circular arc per exit→entry pair. Same value as the
@@ -319,13 +340,13 @@ inline double cut_triangle_area(const TriCorners& tc, const TriData& td, const V
     if (edge_of[i] == edge_of[j] && kind[j] == 1 && nq == 2) {
       // The only crossings are two on one edge: the arc is the long one when the disk centre is on the inner
       // side of that edge, the short one otherwise (decided from the edge, not from a near-zero sine).
-      const double phi = std::atan2(std::abs(sn), cs);
+      const double phi = arc_atan2(std::abs(sn), cs);
       const int k = edge_of[i];
       theta = n.dot(a[k].cross(a[(k + 1) % 3])) > 0 ? 2 * 3.14159265358979323846 - phi : phi;
     } else {
       // Exit and entry on different edges: the arc cannot come close to a full turn (a near-zero sine means a
       // near-zero arc by a corner just outside the disk).
-      theta = std::atan2(sn, cs);
+      theta = arc_atan2(sn, cs);
       if (theta < 0) theta = theta > -1e-9 ? 0.0 : theta + 2 * 3.14159265358979323846;
     }
     twice += rho2 * theta;
@@ -471,6 +492,8 @@ MultiScaleEstimator::MultiScaleEstimator(const Mesh& m, const Topology& t) : imp
     std::vector<TriData> td(m.nf());
     for (std::size_t f = 0; f < m.nf(); ++f) {
       for (int k = 0; k < 3; ++k) tc[f].p[k] = m.V[m.F[f][k]];
+      tc[f].gap = std::max({(tc[f].p[0] - tc[f].p[1]).squaredNorm(), (tc[f].p[1] - tc[f].p[2]).squaredNorm(),
+                            (tc[f].p[2] - tc[f].p[0]).squaredNorm()}) / 3.0 * (1 + 1e-9);
       const Vec3 cr = (tc[f].p[1] - tc[f].p[0]).cross(tc[f].p[2] - tc[f].p[0]);
       const double l = cr.norm();
       td[f].area = 0.5 * l;
@@ -570,14 +593,24 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
           stack.push_back(nb.first);
         }
       }
-      // Per vertex: the ambiguous leaves.
-      for (std::size_t q = q0; q < q1; ++q) {
-        const int v = I.order[q];
-        const Vec3 c = I.V[v];
-        Sym T = Ts;
-        double area = As;
-        for (const int id : leaves) {
-          const NodeBox& nb = I.boxes[id];
+      // Per vertex: the ambiguous leaves, leaf-major (each leaf's triangles stay in cache for the whole
+      // cluster; the band of leaves of one cluster is megabytes at the large radii). Each vertex still adds
+      // its leaves in the same order, so the sums are those of a vertex-major loop, bit for bit.
+      const std::size_t nq = q1 - q0;
+      Sym Tq[kClusterSize];
+      double Aq[kClusterSize];
+      Vec3 Cq[kClusterSize];
+      for (std::size_t j = 0; j < nq; ++j) {
+        Tq[j] = Ts;
+        Aq[j] = As;
+        Cq[j] = I.V[I.order[q0 + j]];
+      }
+      for (const int id : leaves) {
+        const NodeBox& nb = I.boxes[id];
+        for (std::size_t j = 0; j < nq; ++j) {
+          const Vec3& c = Cq[j];
+          Sym& T = Tq[j];
+          double& area = Aq[j];
           double dmin2 = 0, dmax2 = 0;
           for (int i = 0; i < 3; ++i) {
             const double l = nb.lo[i] - c[i], h = c[i] - nb.hi[i];
@@ -596,7 +629,8 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
           for (int i = nb.first; i < nb.first + nb.count; ++i) {
             const TriCorners& tc = I.corners[i];
             const Vec3 d0 = tc.p[0] - c, d1 = tc.p[1] - c, d2 = tc.p[2] - c;
-            const bool in0 = d0.squaredNorm() <= r2, in1 = d1.squaredNorm() <= r2, in2 = d2.squaredNorm() <= r2;
+            const double q0 = d0.squaredNorm(), q1 = d1.squaredNorm(), q2 = d2.squaredNorm();
+            const bool in0 = q0 <= r2, in1 = q1 <= r2, in2 = q2 <= r2;
             if (in0 && in1 && in2) {  // convex: the whole triangle and its edges are inside
               const TriData& td = I.data[i];
               add(T, td.edges_sum);
@@ -604,6 +638,7 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
               continue;
             }
             if (!(in0 || in1 || in2)) {
+              if (std::min({q0, q1, q2}) - tc.gap > r2) continue;  // exact (see TriCorners::gap)
               // Quick rejection on the triangle's own box.
               double tmin2 = 0;
               for (int a = 0; a < 3; ++a) {
@@ -629,6 +664,11 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
             }
           }
         }
+      }
+      for (std::size_t j = 0; j < nq; ++j) {
+        const int v = I.order[q0 + j];
+        const Sym& T = Tq[j];
+        const double area = Aq[j];
         Eigen::Matrix3d M;
         M << T[0], T[1], T[2], T[1], T[3], T[4], T[2], T[4], T[5];
         out.area[v] = area;

@@ -90,7 +90,7 @@ void analyse(CurvatureField& f, const std::vector<Vec3>& nref);
 // Structure: a bounding-volume hierarchy over the triangles (leaves of 4), each interior edge with β ≠ 0 owned by
 // one of its faces, every node carrying Σ area and Σ β|e| ē ēᵀ of what it holds. A node entirely inside the ball
 // adds its sums, one entirely outside is skipped, and only triangles and edges cut by the sphere are clipped.
-// Vertices are processed in Morton order, in clusters of 8 that share the traversal of the upper levels.
+// Vertices are processed in Morton order, in clusters of 16 that share the traversal of the upper levels.
 // Each vertex's sum runs in an order fixed by the mesh: same bits whatever the thread count.
 // Cost on bunny00 (37.7k vertices): see bench/curvature (all 15 scales in seconds; naive: minutes).
 // The estimator copies what it needs: the mesh and topology may be destroyed after construction.

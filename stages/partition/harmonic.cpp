@@ -4,6 +4,7 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -23,7 +24,14 @@ Face canonical(const Face& f) {
 
 }  // namespace
 
-DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicOptions& o) {
+namespace {
+
+// Shared core: local vertices, boundary loops, outer loop placement (circle, or triangle with given corners),
+// cotangent solve. `corners` null: outer loop on the unit circle; else the three mesh vertices placed at the
+// triangle's vertices (in the loop's order from corners[0]) and each arc between them on its side by arc length.
+DiskMap harmonic_map_core(const Mesh& m, std::vector<int> faces, const HarmonicOptions& o,
+                          const std::array<int, 3>* corners, std::array<Eigen::Vector2d, 3>* corner_uv,
+                          const BoundaryPlacer* place = nullptr) {
   DiskMap d;
   std::sort(faces.begin(), faces.end());
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
@@ -49,7 +57,7 @@ DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicO
   std::sort(sorted_ids.begin(), sorted_ids.end());
   auto local = [&](int v) {
     auto it = std::lower_bound(sorted_ids.begin(), sorted_ids.end(), std::make_pair(v, -1));
-    return it->second;
+    return it == sorted_ids.end() || it->first != v ? -1 : it->second;
   };
   d.local_faces.resize(faces.size());
   for (std::size_t i = 0; i < faces.size(); ++i)
@@ -114,7 +122,17 @@ DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicO
   }
   d.uv.assign(nv, Eigen::Vector2d::Zero());
   std::vector<char> fixed(nv, 0);
-  {
+  if (place) {
+    const std::vector<int>& L = loops[outer];
+    std::vector<int> mv(L.size());
+    for (std::size_t i = 0; i < L.size(); ++i) mv[i] = d.vertices[L[i]];
+    std::vector<Eigen::Vector2d> buv;
+    if (!(*place)(mv, buv) || buv.size() != L.size()) { d.reason = "boundary placement refused"; return d; }
+    for (std::size_t i = 0; i < L.size(); ++i) {
+      d.uv[L[i]] = buv[i];
+      fixed[L[i]] = 1;
+    }
+  } else if (!corners) {
     const std::vector<int>& L = loops[outer];
     double s = 0;
     for (std::size_t i = 0; i < L.size(); ++i) {
@@ -122,6 +140,47 @@ DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicO
       d.uv[L[i]] = Eigen::Vector2d(std::cos(th), std::sin(th));
       fixed[L[i]] = 1;
       s += (Vl(L[(i + 1) % L.size()]) - Vl(L[i])).norm();
+    }
+  } else {
+    // Rotate the outer loop to start at corners[0]; the other two corners split it into three arcs.
+    const std::vector<int>& L0 = loops[outer];
+    const int n = static_cast<int>(L0.size());
+    std::array<int, 3> pos{-1, -1, -1};
+    for (int k = 0; k < 3; ++k) {
+      const int lv = local((*corners)[k]);
+      if (lv < 0 || lv >= nv || d.vertices[lv] != (*corners)[k]) { d.reason = "corner vertex not in the patch"; return d; }
+      for (int i = 0; i < n; ++i)
+        if (L0[i] == lv) pos[k] = i;
+      if (pos[k] < 0) { d.reason = "corner vertex not on the outer boundary"; return d; }
+    }
+    if (pos[0] == pos[1] || pos[1] == pos[2] || pos[0] == pos[2]) { d.reason = "coincident corners"; return d; }
+    std::vector<int> L(n);
+    for (int i = 0; i < n; ++i) L[i] = L0[(pos[0] + i) % n];
+    std::array<int, 3> at{0, (pos[1] - pos[0] + n) % n, (pos[2] - pos[0] + n) % n};  // loop offsets
+    // Loop order of the corners: the first met after corners[0] goes to triangle vertex 1.
+    const bool swap = at[2] < at[1];
+    const std::array<int, 4> cut{0, std::min(at[1], at[2]), std::max(at[1], at[2]), n};
+    // Equilateral triangle inscribed in the unit circle, counter-clockwise (uv stays in the closed unit disk).
+    std::array<Eigen::Vector2d, 3> T;
+    for (int k = 0; k < 3; ++k) {
+      const double th = std::numbers::pi / 2 + 2.0 * std::numbers::pi * k / 3.0;
+      T[k] = Eigen::Vector2d(std::cos(th), std::sin(th));
+    }
+    for (int side = 0; side < 3; ++side) {
+      double len = 0;
+      for (int i = cut[side]; i < cut[side + 1]; ++i) len += (Vl(L[(i + 1) % n]) - Vl(L[i])).norm();
+      double s = 0;
+      for (int i = cut[side]; i < cut[side + 1]; ++i) {
+        const double tt = len > 0 ? s / len : 0.0;
+        d.uv[L[i]] = (1.0 - tt) * T[side] + tt * T[(side + 1) % 3];
+        fixed[L[i]] = 1;
+        s += (Vl(L[(i + 1) % n]) - Vl(L[i])).norm();
+      }
+    }
+    if (corner_uv) {
+      (*corner_uv)[0] = T[0];
+      (*corner_uv)[1] = swap ? T[2] : T[1];
+      (*corner_uv)[2] = swap ? T[1] : T[2];
     }
   }
 
@@ -188,13 +247,33 @@ DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicO
     for (int v = 0; v < nv; ++v)
       if (fidx[v] >= 0) d.uv[v] = x.row(fidx[v]).transpose();
   }
+  // A face with its three vertices on one straight side of the triangle (an "ear" of the patch boundary) has
+  // zero uv area by construction: counted as degenerate, not flipped (harmless for point location).
+  const bool polygon = corners || place;
+  const double eps = polygon ? 1e-12 : 0.0;
   for (const Face& f0 : d.local_faces) {
     const Face f = canonical(f0);
     const Eigen::Vector2d e1 = d.uv[f[1]] - d.uv[f[0]], e2 = d.uv[f[2]] - d.uv[f[0]];
-    if (e1.x() * e2.y() - e1.y() * e2.x() <= 0) ++d.flipped;
+    const double a2 = e1.x() * e2.y() - e1.y() * e2.x();
+    // (Tutte with a weakly convex boundary: faces squeezed onto a side — ears, and interior vertices whose
+    // neighbours all lie on one side — have zero area up to rounding.)
+    const bool degenerate = polygon && std::abs(a2) <= eps;
+    if (degenerate) ++d.degenerate;
+    else if (a2 <= 0) ++d.flipped;
   }
   d.ok = true;
   return d;
+}
+
+}  // namespace
+
+DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicOptions& o) {
+  return harmonic_map_core(m, std::move(faces), o, nullptr, nullptr);
+}
+
+DiskMap harmonic_triangle_map(const Mesh& m, std::vector<int> faces, const std::array<int, 3>& corners,
+                              std::array<Eigen::Vector2d, 3>& corner_uv, const HarmonicOptions& o) {
+  return harmonic_map_core(m, std::move(faces), o, &corners, &corner_uv);
 }
 
 std::vector<Eigen::Vector2d> face_singular_values(const Mesh& m, const DiskMap& d) {
@@ -227,6 +306,15 @@ std::vector<Eigen::Vector2d> face_singular_values(const Mesh& m, const DiskMap& 
     out[i] = Eigen::Vector2d(Q + R, std::abs(Q - R));
   }
   return out;
+}
+
+}  // namespace umbi::partition
+
+namespace umbi::partition {
+
+DiskMap harmonic_boundary_map(const Mesh& m, std::vector<int> faces, const BoundaryPlacer& place,
+                              const HarmonicOptions& o) {
+  return harmonic_map_core(m, std::move(faces), o, nullptr, nullptr, &place);
 }
 
 }  // namespace umbi::partition

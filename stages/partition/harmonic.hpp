@@ -16,6 +16,9 @@
 
 #include <Eigen/Core>
 
+#include <array>
+#include <functional>
+
 #include <string>
 #include <vector>
 
@@ -35,7 +38,8 @@ struct DiskMap {
   std::vector<Face> local_faces;            // per face, local vertex indices (mesh corner order)
   std::vector<Eigen::Vector2d> uv;          // per local vertex, in the closed unit disk
   int boundary_loops = 0;    // 1 for a disk; > 1 when mesh holes lie inside the patch
-  int flipped = 0;           // faces with uv signed area ≤ 0 (0 ⇔ bijective, the boundary being a circle)
+  int flipped = 0;           // faces with uv signed area ≤ 0 (0 ⇔ bijective, the boundary being convex)
+  int degenerate = 0;        // triangle maps only: boundary "ears" (3 vertices on one side), zero uv area
   bool bijective() const { return ok && flipped == 0; }
 };
 
@@ -43,6 +47,25 @@ struct DiskMap {
 // the patch has genus > 0, a vertex with two boundary fans, or no boundary; throws std::invalid_argument on
 // out-of-range faces and std::runtime_error if the sparse factorisation fails.
 DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicOptions& o = {});
+
+// Harmonic map of a topological disk (faces) onto the equilateral triangle inscribed in the unit circle
+// (vertices at angles 90°, 210°, 330°, counter-clockwise): the three mesh vertices `corners` (on the outer
+// boundary loop) go to the triangle's vertices, corners[0] to the first and the next one met along the loop
+// (face orientation) to the second; each boundary arc between two corners goes to its side by arc length, the
+// interior by the same cotangent system as harmonic_disk_map (Tutte: convex boundary, positive weights ⇒ no
+// fold-over). corner_uv[k] receives the uv of corners[k]. ok = false (with a reason) also when a corner is not
+// on the outer loop or two corners coincide. The partition's fallback for final curved triangles whose
+// interfaces are not three clean runs (harmonic_boundary_map with interface sides is the default).
+DiskMap harmonic_triangle_map(const Mesh& m, std::vector<int> faces, const std::array<int, 3>& corners,
+                              std::array<Eigen::Vector2d, 3>& corner_uv, const HarmonicOptions& o = {});
+
+// General convex boundary: `place` receives the outer boundary loop (mesh vertices, counter-clockwise in the
+// face orientation, starting at its smallest-position vertex) and writes one uv per loop vertex on a convex
+// polygon (several consecutive vertices may share one uv: faces between them are then degenerate); returning
+// false gives ok = false. The interior is solved as in harmonic_disk_map.
+using BoundaryPlacer = std::function<bool(const std::vector<int>& loop, std::vector<Eigen::Vector2d>& uv)>;
+DiskMap harmonic_boundary_map(const Mesh& m, std::vector<int> faces, const BoundaryPlacer& place,
+                              const HarmonicOptions& o = {});
 
 // Per-face Jacobian singular values σ1 ≥ σ2 of the map surface → uv, after scaling uv so that the total uv
 // area equals the total surface area of the faces (so σ1σ2 = 1 on average). Returned as (σ1, σ2).

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <queue>
 #include <stdexcept>
@@ -69,40 +70,50 @@ Eigen::Vector3d bary2(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const 
 // radius): filling it would crush it exponentially in the harmonic plane, so it stays a hole (closed by the
 // virtual fan vertex of harmonic_disk_map).
 std::vector<int> fill_islands(const Topology& t, const std::vector<int>& comp, std::size_t nf) {
-  std::vector<int> label(nf, -1);  // −2 = patch, ≥ 0 = complement component id
+  // Flood fills are capped at the island size limit: the outside (usually most of the mesh) is abandoned as
+  // soon as it exceeds the limit, so the cost is O(patch) rather than O(mesh). A fill that meets a face of an
+  // abandoned fill is connected to it, hence large too.
+  const std::size_t limit = comp.size() / 10;
+  std::vector<int> label(nf, -1);  // −2 = patch, ≥ 0 = complement fill id
   for (int g : comp) label[g] = -2;
   std::vector<std::vector<int>> islands;
-  std::vector<char> touches_border;
+  std::vector<char> small;  // fill completed within the limit, touching no mesh border
   for (int g0 : comp)
     for (int k0 = 0; k0 < 3; ++k0) {
       const int s = other_face(t, g0, k0);
       if (s < 0 || label[s] != -1) continue;
       const int id = static_cast<int>(islands.size());
-      std::vector<int> isl{s}, stack{s};
-      bool border = false;
+      std::vector<int> isl{s};
+      std::vector<int> stack{s};
+      bool large = false, border = false;
       label[s] = id;
-      while (!stack.empty()) {
+      while (!stack.empty() && !large) {
         const int g = stack.back();
         stack.pop_back();
         for (int k = 0; k < 3; ++k) {
           const int h = other_face(t, g, k);
           if (h < 0) { border = true; continue; }
-          if (label[h] != -1) continue;
+          if (label[h] == -2 || label[h] == id) continue;
+          if (label[h] >= 0) { large = true; break; }  // meets an abandoned fill
           label[h] = id;
           isl.push_back(h);
           stack.push_back(h);
+          if (isl.size() > limit) { large = true; break; }
         }
       }
+      small.push_back(!large && !border);
       islands.push_back(std::move(isl));
-      touches_border.push_back(border);
     }
+  // Without any large fill, the largest one is the outside (the patch covers most of a component).
+  bool any_large = false;
   std::size_t outside = 0;
-  for (std::size_t i = 1; i < islands.size(); ++i)
+  for (std::size_t i = 0; i < islands.size(); ++i) {
+    if (!small[i] && islands[i].size() > limit) any_large = true;
     if (islands[i].size() > islands[outside].size()) outside = i;
+  }
   std::vector<int> out = comp;
   for (std::size_t i = 0; i < islands.size(); ++i)
-    if (i != outside && !touches_border[i] && 10 * islands[i].size() <= comp.size())
-      out.insert(out.end(), islands[i].begin(), islands[i].end());
+    if (small[i] && (any_large || i != outside)) out.insert(out.end(), islands[i].begin(), islands[i].end());
   return out;
 }
 
@@ -203,8 +214,11 @@ PatchWork build_patch(const Mesh& m, const Topology& t, const std::vector<geo::S
     const Eigen::Vector2d u = (d.uv[L[sl[0]]] + d.uv[L[sl[1]]] + d.uv[L[sl[2]]]) / 3.0;
     const Eigen::Vector3d w3 = bary2(u, a, b, cc);
     if (w3.minCoeff() < 0) continue;
-    P.claimed.push_back(d.faces[i]);
     const double s1 = sv[i].x(), s2 = sv[i].y();
+    // A face the disk map crushes (a protrusion — leg, ear — inside the circle) is not really covered: no
+    // lattice can follow it. Left unclaimed, it counts as uncovered, so that a virtual seed goes there.
+    if (s1 * s2 < o.crushed_area_ratio) continue;
+    P.claimed.push_back(d.faces[i]);
     w.score.push_back(s1 > 0 && s2 > 0 ? std::abs(std::log(s1 / s2)) + std::abs(std::log(s1 * s2)) : kInf);
   }
   w.ok = true;
@@ -244,8 +258,16 @@ struct Attempt {
   geo::GeodesicField field;
 };
 
+// Circle patches already built in an earlier coverage round: a patch is a function of its Voronoi vertex
+// (face, seed triple, radius) and of those seeds' positions only, and adding a virtual seed leaves the Voronoi
+// vertices away from it bit-identical, so they are reused instead of recomputed.
+using PatchKey = std::tuple<int, int, int, int, double>;
+using PatchCache = std::map<PatchKey, PatchWork>;
+
+PatchKey key_of(const geo::VoronoiVertex& v) { return {v.face, v.seeds[0], v.seeds[1], v.seeds[2], v.radius}; }
+
 Attempt run_once(const Mesh& m, const Topology& t, const std::vector<geo::SurfacePoint>& seeds,
-                 const PartitionOptions& o) {
+                 const PartitionOptions& o, PatchCache& cache) {
   Attempt A;
   Partition& out = A.part;
   out.seeds = seeds;
@@ -254,9 +276,16 @@ Attempt run_once(const Mesh& m, const Topology& t, const std::vector<geo::Surfac
   A.field = geo::propagate(m, t, seeds, go);
   const std::vector<geo::VoronoiVertex> vvs = geo::voronoi_vertices(m, A.field);
   std::vector<PatchWork> work(vvs.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vvs.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) work[i] = build_patch(m, t, seeds, vvs[i], o);
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < vvs.size(); ++i) {
+    auto it = cache.find(key_of(vvs[i]));
+    if (it != cache.end()) work[i] = it->second;
+    else todo.push_back(i);
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t j = r.begin(); j < r.end(); ++j) work[todo[j]] = build_patch(m, t, seeds, vvs[todo[j]], o);
   });
+  for (std::size_t i : todo) cache.emplace(key_of(vvs[i]), work[i]);
   // Patches in Voronoi-vertex order (sorted by seed triple, then position); drop failures.
   std::vector<std::vector<double>> scores;
   for (PatchWork& w : work) {
@@ -346,22 +375,203 @@ Attempt run_once(const Mesh& m, const Topology& t, const std::vector<geo::Surfac
     for (std::size_t f = 0; f < m.nf(); ++f)
       if (owner[f] >= 0) owner[f] = renum[owner[f]];
   }
-  const int nk = static_cast<int>(out.patches.size());
   out.face_patch = owner;
   for (auto& P : out.patches) P.faces.clear();
   for (std::size_t f = 0; f < m.nf(); ++f) {
     if (owner[f] >= 0) out.patches[owner[f]].faces.push_back(static_cast<int>(f));
     else ++out.unassigned_faces;
   }
-  // Distortion over the final faces (those inside the patch's own disk).
+  return A;
+}
+
+// Boundary placement of a curved triangle on its interfaces (see finalize). loop: outer boundary, CCW. Each
+// loop edge is labelled with the patch across it (−1: mesh border); side k's interface is the longest run of
+// edges labelled P.edge_neighbor[k]. Refused (false) when a side has no neighbour or interface, or when a
+// junction between two interfaces is longer than half the shortest interface.
+bool place_on_interfaces(const Mesh& m, const Topology& t, const std::vector<int>& owner, int p, const Patch& P,
+                         const std::vector<int>& loop, std::vector<Eigen::Vector2d>& uv,
+                         std::array<Eigen::Vector2d, 3>& corner_uv, std::array<int, 3>& corner_vertex) {
+  const int n = static_cast<int>(loop.size());
+  if (n < 3) return false;
+  for (int k = 0; k < 3; ++k)
+    if (P.edge_neighbor[k] < 0) return false;
+  if (P.edge_neighbor[0] == P.edge_neighbor[1] || P.edge_neighbor[1] == P.edge_neighbor[2] ||
+      P.edge_neighbor[0] == P.edge_neighbor[2])
+    return false;
+  std::vector<int> lab(n, -1);
+  std::vector<double> len(n);
+  for (int i = 0; i < n; ++i) {
+    const int a = loop[i], b = loop[(i + 1) % n];
+    len[i] = (m.V[a] - m.V[b]).norm();
+    const std::array<int, 2> key{std::min(a, b), std::max(a, b)};
+    auto it = std::lower_bound(t.edges.begin(), t.edges.end(), key);
+    if (it == t.edges.end() || *it != key) return false;
+    const auto& ef = t.edge_faces[it - t.edges.begin()];
+    for (int g : {ef[0], ef[1]})
+      if (g >= 0 && owner[g] != p) lab[i] = owner[g];
+  }
+  // Longest cyclic run of each side's label: start edge and edge count.
+  std::array<int, 3> start{-1, -1, -1}, count{0, 0, 0};
+  std::array<double, 3> run_len{0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    const int q = P.edge_neighbor[k];
+    int first = -1;  // an edge not labelled q, so that runs do not wrap unseen
+    for (int i = 0; i < n; ++i)
+      if (lab[i] != q) { first = i; break; }
+    if (first < 0) return false;
+    for (int j = 1; j <= n; ++j) {
+      const int i = (first + j) % n;
+      if (lab[i] != q || lab[(i - 1 + n) % n] == q) continue;  // run starts at i
+      int c = 0;
+      double l = 0;
+      while (lab[(i + c) % n] == q && c < n) { l += len[(i + c) % n]; ++c; }
+      if (l > run_len[k]) { run_len[k] = l; start[k] = i; count[k] = c; }
+    }
+    if (start[k] < 0) return false;
+  }
+  // Sides in loop order.
+  std::array<int, 3> ord{0, 1, 2};
+  std::sort(ord.begin(), ord.end(), [&](int x, int y) { return start[x] < start[y]; });
+  const double shortest = std::min({run_len[0], run_len[1], run_len[2]});
+  std::array<Eigen::Vector2d, 3> T;
+  for (int j = 0; j < 3; ++j) {
+    const double th = std::numbers::pi / 2 + 2.0 * std::numbers::pi * j / 3.0;
+    T[j] = Eigen::Vector2d(std::cos(th), std::sin(th));
+  }
+  uv.assign(n, Eigen::Vector2d::Zero());
+  for (int j = 0; j < 3; ++j) {
+    const int k = ord[j], kn = ord[(j + 1) % 3];
+    // Interface k from T_j to T_{j+1}, by arc length.
+    double s = 0;
+    for (int c = 0; c <= count[k]; ++c) {
+      const int i = (start[k] + c) % n;
+      uv[i] = (1.0 - s / run_len[k]) * T[j] + (s / run_len[k]) * T[(j + 1) % 3];
+      if (c < count[k]) s += len[i];
+    }
+    // Junction from the end of interface k to the start of interface kn: collapsed onto T_{j+1}.
+    const int end = (start[k] + count[k]) % n;
+    double jl = 0;
+    for (int i = end; i != start[kn]; i = (i + 1) % n) {
+      uv[i] = T[(j + 1) % 3];
+      jl += len[i];
+    }
+    uv[start[kn]] = T[(j + 1) % 3];
+    if (jl > 0.5 * shortest) return false;
+    // The seed at this junction is the one sides k and kn share, i.e. neither k nor kn.
+    const int seed_slot = 3 - k - kn;
+    corner_uv[seed_slot] = T[(j + 1) % 3];
+    corner_vertex[seed_slot] = loop[start[kn]];
+  }
+  return true;
+}
+
+// Final parameterization of the curved triangles and their side neighbours (after the coverage rounds).
+void finalize(const Mesh& m, const Topology& t, Partition& out, const PartitionOptions& o) {
+  const int nk = static_cast<int>(out.patches.size());
+  const std::vector<int>& owner = out.face_patch;
+  const std::vector<geo::SurfacePoint>& seeds = out.seeds;
+  // Neighbour across each side: the patch holding the same two seeds that shares the most mesh edges with it.
+  {
+    std::map<std::pair<int, int>, int> shared;  // (p, q) → mesh edges between them
+    for (std::size_t f = 0; f < m.nf(); ++f) {
+      const int p = owner[f];
+      if (p < 0) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int g = other_face(t, static_cast<int>(f), k);
+        if (g >= 0 && owner[g] >= 0 && owner[g] != p) ++shared[{p, owner[g]}];
+      }
+    }
+    for (const auto& [pq, cnt] : shared) {
+      Patch& P = out.patches[pq.first];
+      const Patch& Q = out.patches[pq.second];
+      for (int k = 0; k < 3; ++k) {
+        const int a = P.seeds[(k + 1) % 3], b = P.seeds[(k + 2) % 3];
+        const bool has = (Q.seeds[0] == a || Q.seeds[1] == a || Q.seeds[2] == a) &&
+                         (Q.seeds[0] == b || Q.seeds[1] == b || Q.seeds[2] == b);
+        if (!has) continue;
+        if (P.edge_neighbor[k] < 0 || cnt > P.edge_count[k]) {  // ties: lower index (map order)
+          P.edge_neighbor[k] = pq.second;
+          P.edge_count[k] = cnt;
+        }
+      }
+    }
+  }
+  // Final parameterization of each curved triangle: its own faces mapped onto the triangle (§8.3.3), corners at
+  // the patch's boundary vertices nearest to its seeds. The regular lattice then covers exactly the faces the
+  // partition gave the patch (no lattice over a neighbour's faces, no face without lattice), and the lattice
+  // points of a side lie on the boundary curve the patch shares with its neighbour. Patches whose faces do not
+  // form a disk keep the circle patch's map.
+  std::vector<Vec3> seed_pos(seeds.size());
+  for (std::size_t s = 0; s < seeds.size(); ++s) seed_pos[s] = geo::position(m, seeds[s]);
   tbb::parallel_for(tbb::blocked_range<int>(0, nk, 1), [&](const tbb::blocked_range<int>& r) {
     for (int p = r.begin(); p < r.end(); ++p) {
       Patch& P = out.patches[p];
+      P.circle = std::move(P.disk);
+      P.disk = P.circle;  // replaced below by the triangle map when it exists
+      if (o.triangle_maps) {
+        // Boundary vertices of the patch (vertices of edges whose other face belongs elsewhere or to nobody).
+        std::vector<int> bnd;
+        for (int f : P.faces)
+          for (int k = 0; k < 3; ++k) {
+            const int g = other_face(t, f, k);
+            if (g >= 0 && owner[g] == p) continue;
+            const int e = t.face_edges[f][k];
+            bnd.push_back(t.edges[e][0]);
+            bnd.push_back(t.edges[e][1]);
+          }
+        std::sort(bnd.begin(), bnd.end());
+        bnd.erase(std::unique(bnd.begin(), bnd.end()), bnd.end());
+        std::array<int, 3> cv{-1, -1, -1};
+        for (int k = 0; k < 3; ++k) {
+          const Vec3& q = seed_pos[P.seeds[k]];
+          double bd = kInf;
+          for (int v : bnd) {
+            const double dv = (m.V[v] - q).squaredNorm();
+            if (cv[k] < 0 || dv < bd || (dv == bd && position_less(m.V[v], m.V[cv[k]]))) { bd = dv; cv[k] = v; }
+          }
+        }
+        std::array<Eigen::Vector2d, 3> cuv;
+        // Preferred: sides = the interfaces with the three neighbours (so two neighbours parameterize the same
+        // polyline by arc length and their lattice rows agree), the short junction runs between interfaces
+        // collapsed onto the triangle's vertices.
+        {
+          std::array<int, 3> jv{-1, -1, -1};
+          const BoundaryPlacer place = [&](const std::vector<int>& loop, std::vector<Eigen::Vector2d>& uv) {
+            return place_on_interfaces(m, t, owner, p, P, loop, uv, cuv, jv);
+          };
+          DiskMap d = harmonic_boundary_map(m, P.faces, place, o.harmonic);
+          if (d.ok) {
+            P.disk = std::move(d);
+            P.triangle_map = true;
+            P.corner_vertex = jv;
+            for (int k = 0; k < 3; ++k) P.corners[k] = cuv[k];
+            P.corner = cross2(P.corners[1] - P.corners[0], P.corners[2] - P.corners[0]) >= 0
+                           ? std::array<int, 3>{0, 1, 2}
+                           : std::array<int, 3>{0, 2, 1};
+            P.bijective = P.disk.flipped == 0;
+          }
+        }
+        if (!P.triangle_map && cv[0] >= 0) {
+          DiskMap d = harmonic_triangle_map(m, P.faces, cv, cuv, o.harmonic);
+          if (d.ok) {
+            P.disk = std::move(d);
+            P.triangle_map = true;
+            P.corner_vertex = cv;
+            for (int k = 0; k < 3; ++k) P.corners[k] = cuv[k];
+            P.corner = cross2(P.corners[1] - P.corners[0], P.corners[2] - P.corners[0]) >= 0
+                           ? std::array<int, 3>{0, 1, 2}
+                           : std::array<int, 3>{0, 2, 1};
+            P.bijective = P.disk.flipped == 0;
+          }
+        }
+      }
+      // Distortion over the final faces, in the map the lattice goes through.
       const std::vector<Eigen::Vector2d> sv = face_singular_values(m, P.disk);
       double wsum = 0, ang = 0, area = 0;
       for (int f : P.faces) {
         const int lf = local_face(P.disk, f);
-        if (lf < 0 || sv[lf].y() <= 0) continue;
+        // Degenerate boundary ears (zero uv area, σ2 ≈ 0 by construction) carry no lattice: not counted.
+        if (lf < 0 || !(sv[lf].y() > 1e-9 * sv[lf].x())) continue;
         const double a = face_area(m, f), s1 = sv[lf].x(), s2 = sv[lf].y();
         wsum += a;
         ang += a * s1 / s2;
@@ -371,7 +581,6 @@ Attempt run_once(const Mesh& m, const Topology& t, const std::vector<geo::Surfac
       P.area_distortion = wsum > 0 ? area / wsum : kInf;
     }
   });
-  return A;
 }
 
 }  // namespace
@@ -381,33 +590,55 @@ Partition partition(const Mesh& m, const Topology& t, const std::vector<geo::Sur
   if (t.face_edges.size() != m.nf()) throw std::invalid_argument("partition: topology does not match the mesh");
   if (!(o.circle_margin > 1.0)) throw std::invalid_argument("partition: circle_margin must be > 1");
   std::vector<geo::SurfacePoint> cur = seeds;
+  PatchCache cache;
   const double total_area = surface_area(m);
+  // Option: a virtual seed that does not shrink the largest uncovered region (by ≥ 5 %) is withdrawn and the
+  // rounds stop (the region is one the neighbouring circles cannot claim; further rounds only cost time).
+  Attempt prev;
+  double prev_area = kInf;
   for (int round = 0;; ++round) {
-    Attempt A = run_once(m, t, cur, o);
+    Attempt A = run_once(m, t, cur, o, cache);
     A.part.virtual_seeds = static_cast<int>(cur.size() - seeds.size());
-    if (round >= o.max_virtual_rounds) return std::move(A.part);
     // Largest uncovered region (area; ties by smallest barycentre).
     std::vector<int> unc;
     for (std::size_t f = 0; f < m.nf(); ++f)
       if (A.claim_patch[f] < 0) unc.push_back(static_cast<int>(f));
     std::vector<char> member(m.nf(), 0);
     const auto comps = components(t, unc, member);
-    double best_area = 0;
-    const std::vector<int>* region = nullptr;
+    // Regions by decreasing area (ties by their smallest face index, a function of positions only after the
+    // geodesic stage's canonical ordering of equal keys).
+    std::vector<std::pair<double, const std::vector<int>*>> regions;
     for (const auto& c : comps) {
       double a = 0;
       for (int f : c) a += face_area(m, f);
-      if (a > best_area) { best_area = a; region = &c; }
+      regions.emplace_back(a, &c);
     }
-    if (!region || best_area <= 0.01 * o.virtual_region_percent * total_area) return std::move(A.part);
-    int vbest = -1;
-    for (int f : *region)
-      for (int k = 0; k < 3; ++k) {
-        const int v = m.F[f][k];
-        const double dv = A.field.distance[v], db = vbest < 0 ? -1 : A.field.distance[vbest];
-        if (vbest < 0 || dv > db || (dv == db && position_less(m.V[v], m.V[vbest]))) vbest = v;
-      }
-    cur.push_back(geo::vertex_point(m, t, vbest));
+    std::stable_sort(regions.begin(), regions.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    const double best_area = regions.empty() ? 0.0 : regions[0].first;
+    if (o.withdraw_unproductive_seeds && round > 0 && best_area > 0.95 * prev_area) {
+      finalize(m, t, prev.part, o);
+      return std::move(prev.part);
+    }
+    const double threshold = 0.01 * o.virtual_region_percent * total_area;
+    if (round >= o.max_virtual_rounds || best_area <= threshold) {
+      finalize(m, t, A.part, o);
+      return std::move(A.part);
+    }
+    // One virtual seed per large region (at most virtual_seeds_per_round), each at the region's vertex farthest
+    // from all seeds (chapter: "virtual geodesic circles centred at the farthest point").
+    for (std::size_t ri = 0; ri < regions.size() && static_cast<int>(ri) < std::max(1, o.virtual_seeds_per_round); ++ri) {
+      if (regions[ri].first <= threshold) break;
+      int vbest = -1;
+      for (int f : *regions[ri].second)
+        for (int k = 0; k < 3; ++k) {
+          const int v = m.F[f][k];
+          const double dv = A.field.distance[v], db = vbest < 0 ? -1 : A.field.distance[vbest];
+          if (vbest < 0 || dv > db || (dv == db && position_less(m.V[v], m.V[vbest]))) vbest = v;
+        }
+      cur.push_back(geo::vertex_point(m, t, vbest));
+    }
+    prev = std::move(A);
+    prev_area = best_area;
   }
 }
 
@@ -461,6 +692,10 @@ UVLocator::UVLocator(const DiskMap& d) : d_(d) {
   auto cl = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - lo_) / cell_)), 0, n_ - 1); };
   for (std::size_t i = 0; i < d.local_faces.size(); ++i) {
     const Face& f = d.local_faces[i];
+    // Faces of (near) zero uv area — the ears and junctions a triangle map squeezes onto its sides — carry no
+    // lattice point: their barycentric coordinates are ratios of rounding errors.
+    const auto sl = canonical_slots(f);
+    if (std::abs(cross2(d.uv[f[sl[1]]] - d.uv[f[sl[0]]], d.uv[f[sl[2]]] - d.uv[f[sl[0]]])) <= 1e-12) continue;
     double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
     for (int k = 0; k < 3; ++k) {
       x0 = std::min(x0, d.uv[f[k]].x()); x1 = std::max(x1, d.uv[f[k]].x());

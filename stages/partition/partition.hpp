@@ -14,13 +14,22 @@
 //  4. Merging common edges: neighbouring curved triangles overlap or leave slivers along their shared edge
 //     (each edge is straight in its own parameterization). A face claimed by several triangles goes to the
 //     one whose parameterization is less distorted at that face (score |ln σ1/σ2| + |ln σ1σ2|, after scaling
-//     uv to the patch's area); ties to the lower patch index. Each patch then keeps only its largest connected
-//     piece (by area).
-//  5. Coverage: faces nobody claims are "uncovered". If an uncovered region is large (> virtual_region_percent
-//     of the area), a virtual seed is added at its vertex farthest from all seeds (chapter: "virtual geodesic
-//     circles centred at the farthest point") and everything is recomputed, up to max_virtual_rounds times.
-//     The remaining uncovered faces (slivers along edges, strips along mesh borders) join the nearest patch
-//     through a face-to-face Dijkstra on barycentre distances (ties by patch index).
+//     uv to the patch's area); ties to the lower patch index. Faces the disk map crushes (σ1σ2 below
+//     crushed_area_ratio: a leg or an ear inside the circle) are not claimed: no lattice drawn in that disk
+//     could follow them. Each patch then keeps only its largest connected piece (by area).
+//  5. Coverage: faces nobody claims are "uncovered". Every uncovered region larger than virtual_region_percent
+//     of the area (up to virtual_seeds_per_round of them, largest first) gets a virtual seed at its vertex
+//     farthest from all seeds (chapter: "virtual geodesic circles centred at the farthest point") and
+//     everything is recomputed, up to max_virtual_rounds times; circle patches whose Voronoi vertex did not
+//     change are reused from the previous round. The remaining uncovered faces (slivers along edges, strips
+//     along mesh borders) join the nearest patch through a face-to-face Dijkstra on barycentre distances.
+//  6. Final parameterization (triangle_maps): each curved triangle's own faces are mapped onto a triangle
+//     (harmonic_boundary_map): its three sides are its interfaces with its three neighbouring curved triangles
+//     (by arc length), the short junction runs between interfaces collapse onto the triangle's vertices. The
+//     regular lattice then covers exactly the patch's faces, and two neighbours parameterize their common side
+//     by the same polyline, so their lattice rows agree (remesh.hpp merges them exactly). When the interfaces
+//     are not three clean runs: corners at the boundary vertices nearest the seeds (harmonic_triangle_map);
+//     when the faces are not a disk, the circle patch's map is kept.
 //
 // Uniqueness. Every step is a function of positions only (geodesic is reorder-invariant; disk vertices are
 // sorted by position; sums run in fixed orders; ties broken by seed indices or positions), so relabelling the
@@ -47,10 +56,25 @@ struct PartitionOptions {
   // its farthest seed (dimensionless, > 1 so that the seeds lie strictly inside the disk).
   double circle_margin = 1.3;
   // Rounds of "add a virtual seed in the largest uncovered region and recompute" (0: never add seeds).
-  int max_virtual_rounds = 3;
+  int max_virtual_rounds = 6;
   // An uncovered region (connected faces no curved triangle claims) triggers a virtual seed when its area
   // exceeds this % of the surface area; smaller ones are slivers along shared edges / borders and are merged.
   double virtual_region_percent = 2.0;
+  // Virtual seeds added per round at most, one per uncovered region above virtual_region_percent, largest
+  // first (several protrusions — legs, ears — are then covered in one round instead of one per round).
+  int virtual_seeds_per_round = 8;
+  // A face whose circle-map area scale σ1σ2 (uv scaled to the disk's area, so 1 on average) is below this
+  // ratio is crushed — a protrusion inside the circle — and is not claimed (dimensionless; 0 claims all).
+  double crushed_area_ratio = 0.01;
+  // Withdraw a virtual seed that does not shrink the largest uncovered region by ≥ 5 % and stop the rounds
+  // (faster: on horse with 30 seeds 1 round instead of 3; fewer virtual seeds, so Euler counts then use them).
+  bool withdraw_unproductive_seeds = false;
+  // Re-map each final curved triangle onto a triangle (sides = its interfaces with its neighbours, step 6) for
+  // the remeshing; false keeps the circle patch's map with the seeds' triangle drawn in it (the chapter's
+  // literal construction: its lattice can leave faces of the patch uncovered and cover a neighbour's, and
+  // crushed protrusions inside the circle are skipped; but it is the smoother function of the seed positions:
+  // horse, 30 seeds each moved by 0.2 % of the diagonal: lattice motion per patch median 0.16 % vs 0.45 %).
+  bool triangle_maps = true;
   HarmonicOptions harmonic;           // cotangent weight clamp of the disk maps
   geodesic::GeodesicOptions geodesic; // front method (max_distance is ignored: set per patch)
 };
@@ -62,8 +86,20 @@ struct Patch {
   std::array<int, 3> corner{0, 1, 2};
   int centroid_face = -1;      // the Voronoi vertex's face
   double radius = 0;           // geodesic circle radius used, mesh units
-  DiskMap disk;                // harmonic map of the circle patch (a superset of the final faces)
-  Eigen::Vector2d corners[3];  // uv of seeds[0], seeds[1], seeds[2]
+  // The map the lattice goes through. With triangle_map (the default): the final faces mapped onto the
+  // triangle inscribed in the unit circle (harmonic_triangle_map), every vertex of `faces` inside the uv
+  // triangle; otherwise (patch not a disk) the circle patch's map, a superset of the final faces.
+  DiskMap disk;
+  DiskMap circle;              // harmonic map of the geodesic circle patch (claims, merging scores)
+  bool triangle_map = false;   // disk is the triangle map of `faces`
+  // Triangle map: a mesh vertex at the uv corner of seeds[k] (interface placement: where the next interface
+  // starts; the junction run before it shares that uv).
+  std::array<int, 3> corner_vertex{-1, -1, -1};
+  Eigen::Vector2d corners[3];  // uv of the corners of seeds[0], seeds[1], seeds[2] in `disk`
+  // Side k joins seeds[(k+1)%3] and seeds[(k+2)%3]; edge_neighbor[k] is the patch on its other side (same two
+  // seeds, most shared mesh edges; −1: none, e.g. a mesh border), edge_count[k] the mesh edges they share.
+  std::array<int, 3> edge_neighbor{-1, -1, -1};
+  std::array<int, 3> edge_count{0, 0, 0};
   std::vector<int> claimed;    // faces whose barycentre image is inside the uv triangle (own parameterization)
   std::vector<int> faces;      // final faces of the patch after merging (sorted)
   // Distortion of the parameterization over `faces` (area-weighted means; 1 = none): angle = σ1/σ2,

@@ -18,7 +18,7 @@ engine::Application make_application() {
   app.schema.dataset_intake = dataset_intake;
   app.schema.attacks = attack_schemas();
   app.schema.validate_attack = [](const engine::AttackInstance& a) { attacks::validate_attack_options(to_attack_options(a)); };
-  for (auto p : {distortion_pipeline(), features_pipeline()}) app.pipelines[p.name] = std::move(p);
+  for (auto p : {distortion_pipeline(), features_pipeline(), watermark_pipeline(), watermark_cho_pipeline()}) app.pipelines[p.name] = std::move(p);
   app.default_data_roots = {UMBI_DEFAULT_DATA_DIR};
   app.add_commands = add_geometry_commands;
   return app;

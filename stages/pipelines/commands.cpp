@@ -7,6 +7,7 @@
 #include "pipelines/datasets.hpp"
 #include "pipelines/nodes.hpp"
 #include "pipelines/umbilic_nodes.hpp"
+#include "pipelines/watermark_params.hpp"
 #include "partition/partition.hpp"
 #include "remesh/remesh.hpp"
 
@@ -182,6 +183,63 @@ int run_partition(const PartitionCmd& c) {
   return 0;
 }
 
+// The parameters of `embed` / `detect`: the umbilic chain's and the watermark's, with --key/--payload/--strength
+// as shorthands for watermark.key / watermark.payload / watermark.strength.
+struct WatermarkCmd {
+  std::string in, out, key, payload;
+  double strength = -1;
+  std::vector<std::string> sets;
+};
+
+engine::ParamSet watermark_cmd_params(const WatermarkCmd& c) {
+  auto specs = umbilic_params();
+  for (auto& s : watermark_params()) specs.push_back(std::move(s));
+  auto sets = c.sets;
+  sets.push_back("watermark.key=" + c.key);
+  if (!c.payload.empty()) sets.push_back("watermark.payload=" + c.payload);
+  if (c.strength >= 0) sets.push_back("watermark.strength=" + engine::format_number(c.strength));
+  return params_with_overrides(specs, sets);
+}
+
+watermark::WatermarkOptions cmd_options(const engine::ParamSet& p) {
+  auto o = watermark_options(p);
+  o.features = umbilic_options(p);
+  return o;
+}
+
+void print_detection(const watermark::Detection& d, const std::vector<std::uint8_t>& payload) {
+  std::size_t exact = 0;
+  for (const auto& pr : d.patches) exact += pr.ber == 0.0;
+  std::cout << "seeds=" << d.seeds << " patches=" << d.patches.size() << " exact_patches=" << exact
+            << " agreement=" << engine::format_number(d.agreement) << " detected=" << (d.detected ? 1 : 0) << "\n";
+  std::cout << "decoded=" << spectral::hex_from_bits(d.bits) << " expected=" << spectral::hex_from_bits(payload) << "\n";
+}
+
+int run_embed(const WatermarkCmd& c) {
+  const auto p = watermark_cmd_params(c);
+  const auto loaded = load_mesh(c.in);
+  const auto payload = watermark_payload(p);
+  const auto e = watermark::embed(loaded.mesh, watermark_key(p), payload, cmd_options(p));
+  save_mesh(c.out, e.mesh);
+  std::cout << c.in << ": " << loaded.mesh.nv() << " vertices, seeds=" << e.seeds << " patches=" << e.patches
+            << " rounds=" << e.rounds << "\n";
+  print_detection(e.check, payload);
+  std::cout << "mrms=" << engine::format_number(e.mrms_percent) << "% hausdorff=" << engine::format_number(e.hausdorff_percent)
+            << "% max_displacement=" << engine::format_number(e.max_displacement_percent) << "% (of the diagonal) ber="
+            << engine::format_number(e.check.ber) << " -> " << c.out << "\n";
+  return 0;
+}
+
+int run_detect(const WatermarkCmd& c) {
+  const auto p = watermark_cmd_params(c);
+  const auto loaded = load_mesh(c.in);
+  const auto payload = watermark_payload(p);
+  const auto d = watermark::detect(loaded.mesh, watermark_key(p), cmd_options(p), &payload);
+  print_detection(d, payload);
+  std::cout << "ber=" << engine::format_number(d.ber) << " recovered=" << (d.recovered ? 1 : 0) << " patches=" << d.patches.size() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::string>& roots) {
@@ -241,6 +299,36 @@ void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::strin
   part->callback([pc, &exit_code] {
     try {
       exit_code = run_partition(*pc);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      exit_code = 2;
+    }
+  });
+  auto wm = std::make_shared<WatermarkCmd>();
+  auto* emb = cli.add_subcommand("embed", "embed the blind watermark in one mesh (section 8.4); prints its distortion");
+  emb->add_option("in", wm->in, "input mesh")->required()->check(CLI::ExistingFile);
+  emb->add_option("out", wm->out, "watermarked mesh (format by extension)")->required();
+  emb->add_option("--key", wm->key, "secret key (any text)")->required();
+  emb->add_option("--payload", wm->payload, "payload in hex (default: drawn from the key; watermark.bits long)");
+  emb->add_option("--strength", wm->strength, "watermark.strength, margin in (0, 1]");
+  emb->add_option("--set", wm->sets, "parameter key=value (watermark.*, partition.*, umbilics.*, ...)");
+  emb->callback([wm, &exit_code] {
+    try {
+      exit_code = run_embed(*wm);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      exit_code = 2;
+    }
+  });
+  auto dt = std::make_shared<WatermarkCmd>();
+  auto* det = cli.add_subcommand("detect", "blind detection of the watermark in one mesh; last line ber=.. recovered=.. patches=..");
+  det->add_option("mesh", dt->in, "possibly attacked mesh")->required()->check(CLI::ExistingFile);
+  det->add_option("--key", dt->key, "secret key (any text)")->required();
+  det->add_option("--payload", dt->payload, "expected payload in hex (default: drawn from the key)");
+  det->add_option("--set", dt->sets, "parameter key=value (as for embed)");
+  det->callback([dt, &exit_code] {
+    try {
+      exit_code = run_detect(*dt);
     } catch (const std::exception& e) {
       std::cerr << "error: " << e.what() << "\n";
       exit_code = 2;

@@ -16,12 +16,12 @@ engine::NodeDecl load_node() {
           })};
 }
 
-engine::NodeDecl attack_node(const std::string& input) {
+engine::NodeDecl attack_node(const std::string& input, std::function<const Mesh&(const NodeInputs&)> mesh_of) {
   return {.name = "attack",
           .inputs = {input},
           .scope = engine::kAttack,
-          .run = engine::typed([input](const NodeContext& c, const NodeInputs& in) {
-            const Mesh& m = input == "load" ? in.get<Dataset>(input).mesh : in.get<Mesh>(input);
+          .run = engine::typed([input, mesh_of](const NodeContext& c, const NodeInputs& in) {
+            const Mesh& m = mesh_of ? mesh_of(in) : input == "load" ? in.get<Dataset>(input).mesh : in.get<Mesh>(input);
             return attacks::apply_attack(m, to_attack_options(*c.attack), c.attack_seed);
           })};
 }

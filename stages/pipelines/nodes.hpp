@@ -6,14 +6,16 @@
 #include "metrics/metrics.hpp"
 #include "pipelines/datasets.hpp"
 
+#include <functional>
 #include <string>
 
 namespace umbi::app {
 
 // "load": the dataset's mesh (file or synthetic), once per dataset.
 engine::NodeDecl load_node();
-// "attack": the cell's attack applied to the Mesh held by `input` (a Dataset or another Mesh-bearing node).
-engine::NodeDecl attack_node(const std::string& input);
+// "attack": the cell's attack applied to the Mesh held by `input`: a Dataset ("load"), a Mesh, or whatever
+// `mesh_of` extracts from the input's artefact (e.g. the watermarked mesh of an embedding).
+engine::NodeDecl attack_node(const std::string& input, std::function<const Mesh&(const engine::NodeInputs&)> mesh_of = {});
 // "distance": attacked_distance between "load" and "attack" (declares metrics.*).
 engine::NodeDecl distance_node();
 // Parameter `metrics.samples`: minimum number of surface samples per side of the distance.

@@ -26,8 +26,18 @@ std::vector<ParamSpec> umbilic_params() {
       {"umbilics.nms", Kind::number, d.select.nms_percent, "non-maximum suppression neighbourhood N, % of the diagonal", 0.0, 100.0, {}},
       {"umbilics.candidate_min_edges", Kind::number, d.select.candidate_min_edges,
        "smallest scale whose umbilics are candidates, in mean edge lengths", 0.0, 1000.0, {}},
+      {"umbilics.candidate_min", Kind::number, d.select.candidate_min_percent,
+       "smallest scale whose umbilics are candidates, % of the diagonal (beside candidate_min_edges)", 0.0, 100.0, {}},
       {"umbilics.candidate_max", Kind::number, std::min(d.select.candidate_max_percent, 100.0),
        "largest scale whose umbilics are candidates, % of the diagonal", 0.0, 100.0, {}},
+      {"umbilics.vote_min_edges", Kind::number, d.select.vote_min_edges,
+       "smallest scale that votes in the multi-scale score, in mean edge lengths", 0.0, 1000.0, {}},
+      {"umbilics.vote_min", Kind::number, d.select.vote_min_percent,
+       "smallest scale that votes in the multi-scale score, % of the diagonal", 0.0, 100.0, {}},
+      {"umbilics.rank_by_score", Kind::boolean, d.select.rank_by_score,
+       "non-maximum suppression order: score then |H| (true) or |H| only (false, the chapter's literal rule)", {}, {}, {}},
+      {"umbilics.max_selected", Kind::integer, static_cast<long long>(d.select.max_selected),
+       "cap on the number of selected umbilics, first in NMS order (0 = none)", 0.0, 1e6, {}},
       {"umbilics.refine_edges", Kind::number, d.select.refine_edges,
        "radius of the final sub-vertex polynomial fit, mean edge lengths (0 = off)", 0.0, 100.0, {}},
   };
@@ -50,6 +60,11 @@ umbilics::SelectOptions select_options(const engine::ParamSet& p) {
   o.candidate_min_edges = p.number("umbilics.candidate_min_edges");
   o.refine_edges = p.number("umbilics.refine_edges");
   o.candidate_max_percent = p.number("umbilics.candidate_max");
+  o.candidate_min_percent = p.number("umbilics.candidate_min");
+  o.vote_min_edges = p.number("umbilics.vote_min_edges");
+  o.vote_min_percent = p.number("umbilics.vote_min");
+  o.rank_by_score = p.boolean("umbilics.rank_by_score");
+  o.max_selected = static_cast<int>(p.integer("umbilics.max_selected"));
   return o;
 }
 

@@ -6,6 +6,15 @@
 // All patches share the same connectivity (regular_triangle(L)); lattice vertex (i, j) has weight
 // (1 − (i + j)/n, i/n, j/n) on the corners seeds[corner[0..2]] (smallest seed first, counter-clockwise in
 // the surface orientation), a canonical vertex order for the spectral watermark.
+//
+// Merging common edges (chapter §8.3.2, "giving the priority to the less distorted parameterization"): the
+// side two neighbouring curved triangles share is evaluated on their common boundary polyline, taken from the
+// less distorted of the two and copied into the other; every lattice corner goes to its seed, the move spread
+// over the lattice by a discrete harmonic interpolation and projected back onto the surface. The patches then
+// stitch into a watertight mesh (tests/remesh: on a sphere every shared side coincides point for point and the
+// stitched remesh has no boundary edge). Hausdorff, per patch: remeshed samples → whole original surface, and
+// the patch's original vertices → the whole remeshed surface (a vertex of a jagged face boundary is covered by
+// the neighbour's lattice, not its own).
 #include "mesh/mesh.hpp"
 #include "partition/partition.hpp"
 
@@ -20,6 +29,25 @@ struct RemeshOptions {
   // side (dimensionless, ≥ 1) and measured against the whole original surface (BVH); the reverse side measures
   // the original vertices whose uv lies inside the patch's triangle against the remeshed patch.
   int hausdorff_samples = 3;
+  // Measure the Hausdorff distances (diagnostics; about a third of remesh()'s time on horse). false leaves
+  // hausdorff, to_surface and from_surface at 0.
+  bool hausdorff = true;
+  // Merge the common edges of neighbouring patches (one definition per shared side, from the less distorted
+  // parameterization; lattice corners at the seeds), so that the patches stitch into a watertight mesh.
+  bool merge_shared_edges = true;
+  // Sides (and seed corners) are merged only when the two versions are within this distance (% of the bounding
+  // box diagonal): farther apart they are different curves of two patches touching twice (thin parts).
+  // (the larger of the two: % of the diagonal, and mean edge lengths, since a corner can sit a few edges
+  // from its seed on a coarse mesh).
+  double merge_tolerance_percent = 1.0;
+  // Also move every lattice corner onto its seed (the move spread over the lattice by a discrete harmonic
+  // interpolation, re-projected onto the surface), so that corners coincide too and the stitched remesh is
+  // closed (without it, a small hole remains around each seed: sphere max Hausdorff 0.40 % instead of 0.04 %).
+  // Price: near the corners the lattice is no longer exactly the image of the regular uv lattice (offset up to
+  // the corner's distance to its seed, a few mesh edges, fading to 0 inside), which a caller interpolating
+  // lattice quantities at uv positions (watermark transfer) sees; false keeps the lattice = uv image.
+  bool merge_corners = true;
+  double merge_tolerance_edges = 3.0;
 };
 
 struct RemeshedPatch {
@@ -27,8 +55,14 @@ struct RemeshedPatch {
   std::array<int, 3> seeds{};  // corner seeds in lattice order (seeds[corner[k]] of the patch)
   double hausdorff = 0;    // symmetric Hausdorff distance estimate to the original surface patch, mesh units
   double to_surface = 0;   // one side: remeshed samples → original surface, mesh units
-  double from_surface = 0; // other side: original vertices inside the uv triangle → remeshed patch, mesh units
+  // Other side: the patch's original vertices → the whole remeshed surface (triangle maps), or the original
+  // vertices inside the uv triangle → this remeshed patch (circle maps), mesh units.
+  double from_surface = 0;
   double angle_distortion = 1, area_distortion = 1;  // copied from the patch's parameterization
+  // Merged sides: shared_side[c] = the patch whose boundary row is the same 3D points as this patch's side
+  // opposite lattice corner c (−1: not shared, e.g. along a mesh border or a non-mutual neighbour).
+  std::array<int, 3> shared_side{-1, -1, -1};
+  double snap_distance = 0;  // largest move of a boundary lattice point by the merge, mesh units
 };
 
 // The shared connectivity: lattice vertices in row order (j outer, i inner), triangles counter-clockwise in

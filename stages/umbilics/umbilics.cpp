@@ -688,6 +688,15 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
     for (auto& g : grids[s]) g.grid = std::make_unique<PointGrid>(g.pts, match);
   }
 
+  const double edge = m.nf() > 0 ? mean_edge_length(m) : 0.0;
+  // votes[s]: whether scale s confirms umbilics (SelectOptions::vote_*).
+  std::vector<char> votes(scales.size(), 0);
+  int nvote = 0;
+  for (std::size_t s = 0; s < scales.size(); ++s) {
+    votes[s] = scales[s].radius_percent / 100.0 * diag >= o.vote_min_edges * edge &&
+               scales[s].radius_percent >= o.vote_min_percent;
+    nvote += votes[s];
+  }
   // Score (§8.2.4): number of scales (its own included) with an umbilic of the same type within `match`.
   std::vector<Umbilic> all;
   for (std::size_t s = 0; s < scales.size(); ++s) {
@@ -695,6 +704,7 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
       u.scale = static_cast<int>(s);
       int score = 0;
       for (std::size_t s2 = 0; s2 < scales.size(); ++s2) {
+        if (!votes[s2]) continue;
         bool found = false;
         grids[s2][u.wedge ? 1 : 0].grid->for_near(u.position, match, [&](int) { found = true; });
         score += found ? 1 : 0;
@@ -705,15 +715,17 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
   }
   int best = 0;
   for (const Umbilic& u : all) best = std::max(best, u.score);
-  const int keep = std::max(o.min_score, best - o.score_slack);
+  const int keep = std::max(std::min(o.min_score, nvote), best - o.score_slack);
 
-  const double min_percent = o.candidate_min_edges * (m.nf() > 0 ? mean_edge_length(m) : 0.0) / diag * 100;
+  const double min_percent =
+      std::max(o.candidate_min_edges * (m.nf() > 0 ? mean_edge_length(m) : 0.0) / diag * 100, o.candidate_min_percent);
   std::vector<const Umbilic*> cand;
   for (const Umbilic& u : all) {
     const double r = scales[u.scale].radius_percent;
     if (u.score >= keep && r >= min_percent && r <= o.candidate_max_percent) cand.push_back(&u);
   }
-  std::sort(cand.begin(), cand.end(), [](const Umbilic* x, const Umbilic* y) {
+  std::sort(cand.begin(), cand.end(), [&o](const Umbilic* x, const Umbilic* y) {
+    if (o.rank_by_score && x->score != y->score) return x->score > y->score;
     const double hx = std::abs(x->H), hy = std::abs(y->H);
     if (hx != hy) return hx > hy;
     if (x->score != y->score) return x->score > y->score;
@@ -729,6 +741,48 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
         break;
       }
     if (!suppressed) out.push_back(*u);
+    if (o.max_selected > 0 && static_cast<int>(out.size()) >= o.max_selected) break;
+  }
+  // Position from the finest candidate scale that still shows the point: the NMS winner may come from a large
+  // ball, which drags the zero (∝ r²) farther than the final fit can reach on fine meshes (1.7 % of the
+  // diagonal at 40k vertices). Step down one scale at a time to the nearest umbilic of the same type within
+  // the matching distance, not below the candidates' smallest scale (going lower, to scales an attack does
+  // not preserve, costs repeatability: bunny00 mean 0.80 → 0.72). The score stays the candidate's.
+  if (o.track_down) {
+    const double area = m.nf() > 0 ? surface_area(m) : 0.0;
+    const double min_radius = min_percent / 100.0 * diag;  // the candidates' smallest scale
+    for (Umbilic& u : out) {
+      for (int s = u.scale - 1; s >= 0; --s) {
+        if (scales[s].radius_percent / 100.0 * diag < min_radius ||
+            scales[s].radius_percent > scales[u.scale].radius_percent)
+          break;
+        const Umbilic* best_u = nullptr;
+        double best_d = match * match;
+        for (const Umbilic& x : scales[s].simplified) {
+          if (x.wedge != u.wedge) continue;
+          const double d = (x.position - u.position).squaredNorm();
+          if (d <= best_d) best_d = d, best_u = &x;
+        }
+        if (!best_u) break;
+        // Stop where that scale's umbilics are so dense that one lies within the matching distance by chance
+        // (λ = n·π·match²/A expected; noisy or fine scales): the nearest one there says nothing.
+        if (o.track_max_chance > 0 && area > 0) {
+          int n = 0;
+          for (const Umbilic& x : scales[s].simplified) n += x.wedge == u.wedge;
+          if (n * std::numbers::pi * match * match / area > o.track_max_chance) break;
+        }
+        const int score = u.score;
+        u = *best_u;
+        u.scale = s;
+        u.score = score;
+      }
+    }
+    // Two selected points tracked down to the same umbilic: keep the first in rank order.
+    std::vector<Umbilic> unique;
+    for (const Umbilic& u : out)
+      if (std::none_of(unique.begin(), unique.end(), [&](const Umbilic& x) { return x.position == u.position; }))
+        unique.push_back(u);
+    out = std::move(unique);
   }
   if (o.refine_edges > 0 && !out.empty() && m.nf() > 0) {
     const Topology t = Topology::build(m);

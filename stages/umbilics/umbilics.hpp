@@ -35,7 +35,7 @@ struct Umbilic {
   double H = 0;                    // mean curvature (κmin + κmax)/2 of the field, interpolated at position
   std::vector<double> separatrix_angles;  // radians in [−π/2, π/2) from the triangle's u-axis (edge AB), eq. 8.12
   int scale = -1;                  // index of the scale it was detected at (-1: not set)
-  int score = 0;                   // number of scales showing the same type within the matching distance
+  int score = 0;                   // number of voting scales (SelectOptions) showing the same type within the matching distance
   double index() const { return wedge ? 0.5 : -0.5; }  // eq. 8.11
   const char* type_name() const { return wedge ? "wedge" : "trisector"; }
 };
@@ -100,19 +100,39 @@ struct SelectOptions {
   // ... and at least this many mean edge lengths: the drift is set by the sampling on coarse meshes
   // (~2 edges at 2.5k vertices), so the distance must not fall below the resolution.
   double match_edges = 2.5;
-  // Keep rule: candidates need score >= max(min_score, best score over the mesh − score_slack), so the
-  // "most robust" are kept whatever the number of scales.
-  int min_score = 8;
-  int score_slack = 6;
+  // Scales that vote in the score (§8.2.4's robustness across scales): ball radius at least vote_min_edges
+  // mean edge lengths and at least vote_min_percent % of the diagonal. Below an edge the ball holds part of
+  // the 1-ring only and eq. 8.4 sees the triangulation, not the surface (the t = 1 family, 0.02–0.32 %, is
+  // below the edge length of bunny00 and horse); those scales show hundreds of sampling-noise umbilics, so
+  // within the matching distance they "confirm" any point and no attack preserves them. The default keeps
+  // the t = 10 and t = 100 families from 0.4 % up (9 of the 15 scales). 0 and 0 = every scale votes.
+  double vote_min_edges = 1.0;
+  double vote_min_percent = 0.4;
+  // Keep rule: candidates need score >= max(min(min_score, voting scales), best score over the mesh −
+  // score_slack), so the "most robust" are kept whatever the number of scales. Measured with
+  // bench/umbilics/tune_selection (noise 0.1/0.25 %, smoothing 10/30, decimation 15/30 %, loop
+  // subdivision, 10-bit quantization, 5 % cropping on bunny00, horse, max-planck-remesh10k): slack 2 keeps
+  // 31 / 13 / 18 points with mean repeatability 0.80 / 0.81 / 0.81; slack 3 keeps 68 / 23 / 67 at about the
+  // same repeatability, slack 1 keeps 14 / 10 / 3.
+  int min_score = 3;
+  int score_slack = 2;
   // Non-maximum suppression radius N, % of the bounding-box diagonal: among kept candidates, one survives
-  // per neighbourhood, the one of largest |mean curvature| (§8.2.4).
+  // per neighbourhood (§8.2.4), the first in rank order (rank_by_score). N sets the spacing of the seeds,
+  // hence the geodesic partition and the embedding capacity; 8 % instead of 5 % drops a quarter of the
+  // points and loses repeatability under noise (the survivor of a larger neighbourhood is less stable).
   double nms_percent = 5.0;
+  // NMS order: true = highest score first, |H| breaking ties; false = largest |H| first (§8.2.4 literally).
+  // |H| alone lets an attack swap the winner of a neighbourhood between two nearly equal candidates; the
+  // integer score is stabler (mean repeatability +0.05 to +0.1 in the measurements above).
+  bool rank_by_score = true;
   // Candidates (not voters) are drawn from scales whose ball radius is at least candidate_min_edges mean
-  // edge lengths and at most candidate_max_percent % of the diagonal: below an edge length eq. 8.4 sees
-  // only the 1-ring (its magnitude grows like 1/r and the zero sits ~1 edge off), above a few % the ball
-  // averages the field and drags the zero (∝ r²); all scales still vote in the score.
+  // edge lengths and candidate_min_percent % of the diagonal, and at most candidate_max_percent %: below a
+  // few edges the zero inherits the sampling (and under noise of a fraction of an edge it is lost), above
+  // ~20 % the ball averages the field over a large part of the shape. The positions of large-scale zeros are
+  // dragged (∝ r²), which the final fit (refine_edges) undoes.
   double candidate_min_edges = 1.0;
-  double candidate_max_percent = 5.0;
+  double candidate_min_percent = 1.6;
+  double candidate_max_percent = 16.0;
   // Final sub-vertex position of each selected umbilic from a local degree-4 polynomial fit of the surface
   // (height over the umbilic's tangent plane, vertices within refine_edges mean edge lengths): the zero of
   // the fitted surface's curvature deviator, found by Newton from the detected position. Every scale's
@@ -121,11 +141,24 @@ struct SelectOptions {
   // vertices themselves is. 0 = off (keep the detected position). The fit is discarded if its zero falls
   // farther than half the fit radius or has the other type.
   double refine_edges = 6.0;
+  // Before the fit: move each selected point down the scales (decreasing radius, not below the candidates'
+  // smallest scale) to the nearest umbilic of the same type within the matching distance, so its position
+  // comes from the finest candidate scale that still shows it (large balls drag the zero ∝ r²).
+  bool track_down = true;
+  // ... stopping at the first scale where λ = n·π·match²/A, the number of umbilics of that type expected
+  // within the matching distance by chance (n of them at that scale, A the surface area), exceeds this: there
+  // the nearest one is as likely another point (noisy meshes). 0 = no such stop. Measured: 0.1 keeps the
+  // repeatabilities of no tracking at all (bunny00 / horse / max-planck mean 0.80 / 0.80 / 0.81) while the
+  // sparse ellipsoid scales are still tracked; 0.5 or more costs bunny00 0.05 (noise 0.25 %: 0.39 → 0.19).
+  double track_max_chance = 0.1;
+  // At most this many selected points (the first ones in NMS order); 0 = no cap.
+  int max_selected = 0;
 };
 
-// Scores every simplified umbilic of every scale (number of scales, its own included, with an umbilic of
-// the same type within match distance) and selects the robust ones (keep rule, then NMS on |H|).
-// Output is sorted by decreasing |H|; each carries its scale and score.
+// Scores every simplified umbilic of every scale (number of voting scales, its own included when it votes,
+// with an umbilic of the same type within match distance) and selects the robust ones (keep rule, then NMS
+// in rank order). Output is in rank order (score, then |H|, decreasing; |H| only when !rank_by_score);
+// each carries its scale and score.
 std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o);
 
 struct UmbilicsOptions {

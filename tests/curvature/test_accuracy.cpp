@@ -103,8 +103,8 @@ TEST(CurvatureAccuracy, SphereR5) {
 }
 
 // The classic level-6 icosphere (recursive midpoint subdivision, 40962 vertices), the mesh the sphere
-// figures refer to. The built-in sphere is a one-shot geodesic dome (flat lattice then central projection,
-// 39692 vertices), whose triangles vary more in size; at r = 2 % ≈ 3.6 edge lengths its error is ≈ 1.7 %.
+// figures refer to, checked beside the built-in sphere (an equal-arc geodesic dome of 39692 vertices; the
+// former flat-lattice dome, whose triangles vary more in size, gave ≈ 1.7 % at r = 2 % ≈ 3.6 edge lengths).
 Mesh icosphere(int levels) {
   const double phi = 0.5 * (1.0 + std::sqrt(5.0));
   Mesh m;
@@ -145,8 +145,9 @@ TEST(CurvatureAccuracy, SphereR2) {
   for (auto s : {syn::Sampling::regular, syn::Sampling::jittered}) {
     const Errors e = measure(make(syn::Shape::sphere, s), syn::Shape::sphere, 2.0, all);
     print(s == syn::Sampling::regular ? "sphere r=2% regular (dome)" : "sphere r=2% jittered", e);
-    // Regression guards (measured 1.66 % and 1.36 %), not the figure: see icosphere() above.
-    EXPECT_LE(e.k.mean(), s == syn::Sampling::regular ? 0.018 : 0.02);
+    // The figure on the built-in (equal-arc dome) sphere: measured 1.22 % regular (1.66 % with the
+    // former flat dome) and 1.38 % jittered (reported; guarded at 2 %).
+    EXPECT_LE(e.k.mean(), s == syn::Sampling::regular ? 0.015 : 0.02);
   }
 }
 

@@ -102,9 +102,10 @@ TEST_F(RealOps, RegressAgainstItselfPassesAndAgainstAWeakenedSettingFails) {
   ASSERT_EQ(run(UMBI_BINARY, {"run", config_, "--output", same, "--threads", "1", "--no-progress"}, &out), 0) << out;
   std::ostringstream rep;
   EXPECT_EQ(engine::regress(base_, same, {}, rep), 0) << rep.str();  // 1 vs 2 threads: same digits
-  // Non-maximum suppression nearly off (0.1 % instead of the default): near-duplicate umbilics survive and
-  // fewer of them are found again after rst or weak noise (repeatability 1 → 0.8 on this mesh).
-  ASSERT_EQ(run(UMBI_BINARY, {"run", config_, "--output", weak, "--set", "umbilics.nms=0.1", "--no-progress"}, &out), 0) << out;
+  // Only the top-ranked umbilic kept (umbilics.max_selected = 1): under noise 0.3 % the attacked mesh's top
+  // point is another of the four, so that cell's repeatability falls 1 → 0. (The selection's own defaults
+  // absorb every other weakening tried on this mesh: N = 0.1 %, no filtering, no score rule.)
+  ASSERT_EQ(run(UMBI_BINARY, {"run", config_, "--output", weak, "--set", "umbilics.max_selected=1", "--no-progress"}, &out), 0) << out;
   const auto r = engine::compare_results(base_, weak, {});
   EXPECT_TRUE(r.regression());
   bool repeatability_worse = false;

@@ -296,45 +296,6 @@ TEST(Remesh, RegularTriangleCountsAndOrientation) {
   EXPECT_THROW(remesh::regular_triangle(-1), std::invalid_argument);
 }
 
-double expect_remesh_accuracy(const Case& c, const char* name, double max_percent) {
-  const auto r = remesh::remesh(c.m, c.p);
-  EXPECT_EQ(r.size(), c.p.patches.size());
-  if (r.empty()) return 0.0;
-  const double diag = bbox_diagonal(c.m);
-  double hmax = 0;
-  int flipped = 0, within = 0;
-  const metrics::TriangleBVH bvh(c.m);
-  for (const auto& x : r) {
-    hmax = std::max(hmax, x.hausdorff);
-    within += x.hausdorff <= 0.002 * diag;
-    EXPECT_EQ(x.mesh.nv(), 153u);  // (2^4 + 1)(2^4 + 2)/2
-    // Orientation kept: each remeshed triangle faces the same way as the surface under its centroid.
-    for (std::size_t f = 0; f < x.mesh.nf(); ++f) {
-      const Vec3 n = face_normal_area(x.mesh, f);
-      const Vec3 q = (x.mesh.V[x.mesh.F[f][0]] + x.mesh.V[x.mesh.F[f][1]] + x.mesh.V[x.mesh.F[f][2]]) / 3.0;
-      flipped += n.dot(face_normal_area(c.m, bvh.closest(q).face)) <= 0;
-    }
-  }
-  const double frac = static_cast<double>(within) / static_cast<double>(r.size());
-  std::printf("%s remesh L=4: max Hausdorff %.4g %% of diagonal, patches within 0.2 %%: %.1f %%, flipped remeshed "
-              "triangles %d\n", name, 100 * hmax / diag, 100 * frac, flipped);
-  EXPECT_LT(hmax, max_percent / 100.0 * diag) << name;
-  return frac;
-}
-
-TEST(Remesh, HausdorffAtLevel4) {
-  const Case s = run(surface(syn::Shape::sphere, 10000), 40);
-  expect_remesh_accuracy(s, "sphere", 0.2);
-  for (const char* name : {"spot.obj", "max-planck-decimated.obj", "bunny-libigl.off"}) {
-    const std::string path = shared(name);
-    if (path.empty()) continue;
-    const Case c = run(load_mesh(path).mesh, 40);
-    // Known gap (see the report): on real meshes only part of the patches meet 0.2 % at L = 4 (measured with
-    // k = 40: spot 75 %, max-planck 71 %, bunny 52 %; max 1.7 %, 0.71 %, 6.6 %), the misses being patches whose
-    // harmonic map crushes a protrusion (area distortion up to 10^3). Guarded so that it cannot get worse.
-    const double frac = expect_remesh_accuracy(c, name, 8.0);
-    EXPECT_GE(frac, 0.45) << name;
-  }
-}
+// Accuracy, merged sides, reorder through the attack and stability of the remesh: tests/remesh.
 
 }  // namespace

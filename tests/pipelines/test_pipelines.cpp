@@ -82,3 +82,29 @@ parameters: {metrics.samples: 20000, curvature.scales: [0.4, 0.8, 1.6, 2, 3.2, 4
   EXPECT_TRUE(fs::exists(r.dir + "/artefacts"));
   fs::remove_all(r.dir);
 }
+
+// The peer, Cho et al.'s histogram watermark, through the engine: exact without attack and under RST and
+// reorder (the vertex-norm distribution is a similarity invariant), calibrated to the asked distortion, and
+// the table marks RST OK.
+TEST(WatermarkCho, RecoveredWithoutAttackUnderRstAndReorderAtTheCalibratedDistortion) {
+  const auto r = run(R"(name: c
+pipeline: watermark_cho
+datasets: [{name: b, synthetic: {shape: blob, vertices: 6000, sampling: jittered}}]
+attacks: [{type: none}, {type: rst}, {type: reorder}, {type: noise, strength: [0.5]}]
+parameters: {cho.mrms: 0.05, watermark.key: test}
+)",
+                     "cho");
+  ASSERT_EQ(r.cells.rows.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) ASSERT_EQ(at(r.cells, i, "status"), "ok") << at(r.cells, i, "error");
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(at(r.cells, i, "recovered"), "1") << at(r.cells, i, "attack");
+    EXPECT_NEAR(std::stod(at(r.cells, i, "mrms_diag")), 0.05, 0.005);
+  }
+  // Noise ten times the mark's own distortion destroys it.
+  EXPECT_EQ(at(r.cells, 3, "recovered"), "0");
+  const auto table = engine::Table::load(r.dir + "/fig8_15.csv");
+  ASSERT_EQ(table.rows.size(), 1u);
+  EXPECT_EQ(table.rows[0][table.column("RST")], "OK");
+  EXPECT_TRUE(fs::exists(r.dir + "/fig8_15_ber10.csv"));
+  fs::remove_all(r.dir);
+}

@@ -1,6 +1,6 @@
 // The whole stage with the real normal-cycle estimator (stages/curvature) on triaxial ellipsoids: the
 // selected set must be exactly the four analytic umbilics, within 0.2 % of the diagonal, also under noise.
-// Each case runs all 15 scales (~5–10 s at 10k vertices on 2 cores); the 40k and 3 % cases are in bench/umbilics.
+// Each case runs all 15 scales (~2–4 s at 10k vertices on 2 cores); the 40k cases are in bench/umbilics.
 #include "umbilics/umbilics.hpp"
 
 #include "mesh/random.hpp"
@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -62,9 +63,13 @@ TEST_P(RealEstimatorEllipsoid, SelectsExactlyTheFourUmbilics) {
   }
   std::sort(owner.begin(), owner.end());
   EXPECT_EQ(std::unique(owner.begin(), owner.end()) - owner.begin(), 4);
+  int best = 0;
+  for (const Umbilic& u : r.selected) best = std::max(best, u.score);
   for (const Umbilic& u : r.selected) {
     EXPECT_TRUE(u.wedge);
-    EXPECT_GE(u.score, 8);
+    // Kept by the rule score >= max(min_score, best − slack) (7 voting scales here: 1.6–32 %, ≥ 1 edge).
+    EXPECT_GE(u.score, best - SelectOptions{}.score_slack);
+    EXPECT_GE(u.score, SelectOptions{}.min_score);
   }
   std::printf("axes (%g,%g,%g) V=%zu %s noise %.0f %% edge: max position error %.4f %% of diagonal\n", c.axes.x(),
               c.axes.y(), c.axes.z(), m.nv(), c.sampling == synthetic::Sampling::regular ? "regular" : "jittered",
@@ -77,7 +82,8 @@ TEST_P(RealEstimatorEllipsoid, SelectsExactlyTheFourUmbilics) {
 INSTANTIATE_TEST_SUITE_P(TenK, RealEstimatorEllipsoid,
                          ::testing::Values(Case{{3, 2, 1}, 10000, synthetic::Sampling::regular, 0.0},
                                            Case{{1.6, 1.2, 1}, 10000, synthetic::Sampling::jittered, 0.0},
-                                           Case{{3, 2, 1}, 10000, synthetic::Sampling::regular, 1.0}));
+                                           Case{{3, 2, 1}, 10000, synthetic::Sampling::regular, 1.0},
+                                           Case{{3, 2, 1}, 10000, synthetic::Sampling::regular, 3.0}));
 
 // Same bytes whatever the thread count (scales run in parallel, one slot each).
 TEST(RealEstimator, DeterministicAcrossThreadCounts) {

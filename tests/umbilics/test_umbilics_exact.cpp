@@ -313,7 +313,10 @@ TEST(Selection, ScoresAndNonMaximumSuppression) {
   o.score_slack = 3;  // keep scores >= 12
   o.refine_edges = 0;  // no mesh to fit
   o.candidate_min_edges = 0;
+  o.candidate_min_percent = 0;
   o.candidate_max_percent = 100;
+  o.vote_min_edges = o.vote_min_percent = 0;  // every scale votes
+  o.rank_by_score = false;                    // the chapter's literal |H| order
   const std::vector<Umbilic> sel = select_robust(m, scales, o);
   ASSERT_EQ(sel.size(), 1u);
   EXPECT_NEAR(sel[0].position.x(), 1.0, 0.03);
@@ -326,6 +329,66 @@ TEST(Selection, ScoresAndNonMaximumSuppression) {
   EXPECT_EQ(sel2[0].score, 15);
   EXPECT_NEAR(sel2[1].position.x(), 1.3, 1e-9);
   EXPECT_EQ(sel2[2].score, 8);
+}
+
+// Only scales of at least vote_min_percent vote; rank_by_score puts the more persistent point first in the
+// NMS even against a larger |H|; max_selected caps the output in rank order.
+TEST(Selection, VotingScalesRankAndCap) {
+  Mesh m;  // diagonal 10
+  m.V = {Vec3(0, 0, 0), Vec3(10, 0, 0)};
+  m.F = {{0, 1, 1}};
+  auto umb = [](Vec3 p, bool wedge, double H) {
+    Umbilic u;
+    u.position = p;
+    u.wedge = wedge;
+    u.H = H;
+    u.triangle = 0;
+    return u;
+  };
+  std::vector<ScaleUmbilics> scales(15);
+  for (int s = 0; s < 15; ++s) {
+    scales[s].radius_percent = s;
+    scales[s].simplified.push_back(umb(Vec3(1, 0, 0), true, 1.0));                     // P: every scale
+    if (s <= 5) scales[s].simplified.push_back(umb(Vec3(1.3, 0, 0), true, 5.0));       // Q: small scales
+    scales[s].simplified.push_back(umb(Vec3(8, 0, 0), false, 0.5));                    // R: every scale, far
+  }
+  SelectOptions o;
+  o.match_percent = 1.0;  // 0.1 units: P and Q (0.3 apart) do not confirm each other
+  o.match_edges = 0;
+  o.nms_percent = 5.0;    // 0.5 units: P and Q compete, R is alone
+  o.refine_edges = 0;
+  o.candidate_min_edges = o.candidate_min_percent = 0;
+  o.candidate_max_percent = 100;
+  o.vote_min_edges = 0;
+  o.min_score = 3;
+  o.score_slack = 9;
+  // Scales 5..14 vote: P and R score 10, Q 1 (scale 5 only) and is dropped.
+  o.vote_min_percent = 5;
+  o.rank_by_score = true;
+  std::vector<Umbilic> sel = select_robust(m, scales, o);
+  ASSERT_EQ(sel.size(), 2u);
+  EXPECT_EQ(sel[0].position, Vec3(1, 0, 0));
+  EXPECT_EQ(sel[0].score, 10);
+  EXPECT_FALSE(sel[1].wedge);
+  EXPECT_EQ(sel[1].score, 10);
+  // Every scale votes: P 15, Q 6 >= 15 − 9, both candidates; by score P wins its neighbourhood...
+  o.vote_min_percent = 0;
+  sel = select_robust(m, scales, o);
+  ASSERT_EQ(sel.size(), 2u);
+  EXPECT_EQ(sel[0].position, Vec3(1, 0, 0));
+  EXPECT_EQ(sel[0].score, 15);
+  // ... by |H| alone Q does (and the order is by |H|: Q, R).
+  o.rank_by_score = false;
+  sel = select_robust(m, scales, o);
+  ASSERT_EQ(sel.size(), 2u);
+  EXPECT_EQ(sel[0].position, Vec3(1.3, 0, 0));
+  EXPECT_EQ(sel[0].score, 6);
+  EXPECT_EQ(sel[1].position, Vec3(8, 0, 0));
+  // The cap keeps the first in rank order.
+  o.max_selected = 1;
+  sel = select_robust(m, scales, o);
+  ASSERT_EQ(sel.size(), 1u);
+  EXPECT_EQ(sel[0].position, Vec3(1.3, 0, 0));
 }
 
 TEST(Repeatability, MapsThroughTransformAndRequiresSameType) {

@@ -1,0 +1,60 @@
+#include "pipelines/watermark_params.hpp"
+
+namespace umbi::app {
+
+using engine::Kind;
+using engine::ParamSpec;
+
+std::vector<ParamSpec> watermark_params() {
+  const watermark::WatermarkOptions d;
+  return {
+      {"watermark.key", Kind::string, std::string("umbibatch"), "secret key (any text): bit layout over the triplets", {}, {}, {}},
+      {"watermark.payload", Kind::string, std::string(""), "payload in hex, most significant bit first (empty: drawn from the key)", {}, {}, {}},
+      {"watermark.bits", Kind::integer, static_cast<long long>(d.payload_bits), "payload length in bits", 1.0, 4096.0, {}},
+      {"watermark.level", Kind::integer, static_cast<long long>(d.level), "remesh level L of every curved triangle", 1.0, 8.0, {}},
+      {"watermark.first", Kind::integer, static_cast<long long>(d.mark.first),
+       "first watermarked eigenvector (the lowest carry the shape; Fig 8.16's 'force')", 1.0, 100000.0, {}},
+      {"watermark.components", Kind::integer, static_cast<long long>(d.mark.components),
+       "eigenvectors used from watermark.first on (components/3 height triplets)", 3.0, 100000.0, {}},
+      {"watermark.strength", Kind::number, d.mark.strength,
+       "margin: the median coefficient is moved to m +- strength*h (h = half the triplet's range)", 1e-6, 1.0, {}},
+      {"watermark.iterations", Kind::integer, static_cast<long long>(d.mark.iterations),
+       "correction rounds of the normal-only displacement per patch", 1.0, 1000.0, {}},
+      {"watermark.rounds", Kind::integer, static_cast<long long>(d.rounds), "embed -> blind detect -> re-embed rounds", 1.0, 20.0, {}},
+      {"watermark.laplacian", Kind::string, std::string("combinatorial"), "spectral basis: combinatorial (D - A) or normalized (I - D^-1 A)",
+       {}, {}, {"combinatorial", "normalized"}},
+      {"watermark.detect_agreement", Kind::number, d.detect_agreement,
+       "mean patch agreement from which a watermark is declared present", 0.0, 1.0, {}},
+      {"partition.circle_margin", Kind::number, d.partition.circle_margin,
+       "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
+      {"partition.virtual_rounds", Kind::integer, static_cast<long long>(d.partition.max_virtual_rounds),
+       "rounds adding a virtual seed in the largest uncovered region", 0.0, 100.0, {}},
+  };
+}
+
+watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
+  watermark::WatermarkOptions o;
+  o.payload_bits = static_cast<int>(p.integer("watermark.bits"));
+  o.level = static_cast<int>(p.integer("watermark.level"));
+  o.mark.first = static_cast<int>(p.integer("watermark.first"));
+  o.mark.components = static_cast<int>(p.integer("watermark.components"));
+  o.mark.strength = p.number("watermark.strength");
+  o.mark.iterations = static_cast<int>(p.integer("watermark.iterations"));
+  o.rounds = static_cast<int>(p.integer("watermark.rounds"));
+  o.laplacian = p.string("watermark.laplacian") == "normalized" ? spectral::Laplacian::kNormalized : spectral::Laplacian::kCombinatorial;
+  o.detect_agreement = p.number("watermark.detect_agreement");
+  o.partition.circle_margin = p.number("partition.circle_margin");
+  o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));
+  return o;
+}
+
+std::uint64_t watermark_key(const engine::ParamSet& p) { return watermark::key_from_string(p.string("watermark.key")); }
+
+std::vector<std::uint8_t> watermark_payload(const engine::ParamSet& p) {
+  const int bits = static_cast<int>(p.integer("watermark.bits"));
+  const auto& hex = p.string("watermark.payload");
+  if (hex.empty()) return watermark::default_payload(watermark_key(p), bits);
+  return spectral::bits_from_hex(hex, bits);
+}
+
+}  // namespace umbi::app

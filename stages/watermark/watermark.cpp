@@ -1,0 +1,251 @@
+#include "watermark/watermark.hpp"
+
+#include "mesh/random.hpp"
+#include "metrics/metrics.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace umbi::watermark {
+
+namespace {
+
+std::shared_ptr<const spectral::SpectralBasis> basis_of(const WatermarkOptions& o) {
+  return spectral::basis_for_level(o.level, o.mark.first + 3 * height_triplets(o.mark), o.laplacian);
+}
+
+// Seeds given in the input's face order, expressed on the canonical mesh (same points).
+std::vector<umbilics::Umbilic> seeds_to_canonical(const CanonicalMesh& c, std::vector<umbilics::Umbilic> seeds) {
+  std::vector<int> canonical_face(c.face_original.size());
+  for (std::size_t f = 0; f < c.face_original.size(); ++f) canonical_face[c.face_original[f]] = static_cast<int>(f);
+  for (auto& u : seeds) {
+    if (u.triangle < 0 || u.triangle >= static_cast<int>(canonical_face.size()))
+      throw std::invalid_argument("watermark: seed triangle " + std::to_string(u.triangle) + " is not a face of the mesh");
+    const int f = canonical_face[u.triangle];
+    const Vec3 w = u.barycentric;
+    // Canonical corner k is input corner (k + shift) % 3.
+    for (int k = 0; k < 3; ++k) u.barycentric[k] = w[(k + c.face_shift[f]) % 3];
+    u.triangle = f;
+  }
+  return seeds;
+}
+
+std::vector<umbilics::Umbilic> features_of(const Mesh& canonical, const WatermarkOptions& o) {
+  return umbilics::detect_robust_umbilics(canonical, o.features).selected;
+}
+
+// Lattice cell of barycentric lattice point (a, b) ∈ triangle (corners (0,0), (1,0), (0,1)): three lattice
+// indices and their interpolation weights (regular_triangle's row order).
+void lattice_weights(double a, double b, int n, std::array<int, 3>& idx, Vec3& w) {
+  auto index = [n](int i, int j) { return j * (n + 1) - j * (j - 1) / 2 + i; };
+  const double x = std::clamp(a, 0.0, 1.0) * n, y = std::clamp(b, 0.0, 1.0) * n;
+  int i = std::min(static_cast<int>(std::floor(x)), n - 1), j = std::min(static_cast<int>(std::floor(y)), n - 1);
+  if (i + j > n - 1) {  // beyond the hypotenuse's last cell row (rounding): back into the last lower cell
+    const int over = i + j - (n - 1);
+    if (i >= over) i -= over; else { j -= over - i; i = 0; }
+  }
+  const double fx = x - i, fy = y - j;
+  if (fx + fy <= 1.0 || i + j + 1 >= n) {
+    idx = {index(i, j), index(i + 1, j), index(i, j + 1)};
+    w = Vec3(1 - fx - fy, fx, fy);
+  } else {
+    idx = {index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)};
+    w = Vec3(1 - fy, fx + fy - 1, 1 - fx);
+  }
+}
+
+}  // namespace
+
+std::uint64_t key_from_string(const std::string& key) { return hash_string(key); }
+
+std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
+  Rng rng(mix_seed(key, hash_string("payload")));
+  std::vector<std::uint8_t> bits(static_cast<std::size_t>(std::max(0, payload_bits)));
+  for (auto& b : bits) b = static_cast<std::uint8_t>(rng.next() >> 63);
+  return bits;
+}
+
+Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds, const WatermarkOptions& o) {
+  Synchronized s;
+  s.seeds = std::move(seeds);
+  std::vector<geodesic::SurfacePoint> points;
+  for (const auto& u : s.seeds) points.push_back({u.triangle, u.barycentric});
+  // Without any umbilic the partition has no seed to start from; the farthest-point rule of §8.3.2 then adds
+  // virtual seeds from one deterministic start (the lexicographically smallest vertex: index-free).
+  if (points.empty()) {
+    int v0 = 0;
+    for (int v = 1; v < static_cast<int>(m.nv()); ++v)
+      if (partition::position_less(m.V[v], m.V[v0])) v0 = v;
+    points.push_back(geodesic::vertex_point(m, t, v0));
+  }
+  s.partition = partition::partition(m, t, points, o.partition);
+  // The lattice must be the exact image of the regular uv lattice (transfer() inverts that map), so the
+  // watertight stitching of shared sides and corners is off; the Hausdorff report is not needed.
+  remesh::RemeshOptions ro;
+  ro.level = o.level;
+  ro.merge_shared_edges = false;
+  ro.merge_corners = false;
+  ro.hausdorff = false;
+  s.patches = remesh::remesh(m, s.partition, ro);
+  return s;
+}
+
+Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, const WatermarkOptions& o,
+                       const std::vector<std::uint8_t>* expected) {
+  (void)m;
+  const auto basis = basis_of(o);
+  const auto layout = height_layout(key, o.mark, o.payload_bits);
+  Detection d;
+  d.seeds = static_cast<int>(s.seeds.size());
+  d.patches.resize(s.patches.size());
+  std::vector<spectral::PatchVote> votes(s.patches.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+      d.patches[k].seeds = s.patches[k].seeds;
+      d.patches[k].rotation = canonical_rotation(*basis, s.patches[k].mesh, o.mark.first);
+      votes[k] = spectral::vote(read_heights(*basis, s.patches[k].mesh, layout, o.mark), layout, o.payload_bits);
+      d.patches[k].bits = votes[k].bits;
+    }
+  });
+  // Majority of the patches per bit (patch order: a fixed summation order), ties by the summed soft values.
+  d.votes.assign(static_cast<std::size_t>(o.payload_bits), 0.0);
+  std::vector<double> soft(d.votes.size(), 0.0);
+  for (const auto& v : votes)
+    for (int b = 0; b < o.payload_bits; ++b) {
+      d.votes[b] += v.bits[b] ? 1.0 : -1.0;
+      soft[b] += v.sum[b];
+    }
+  d.bits.resize(d.votes.size());
+  for (std::size_t b = 0; b < d.votes.size(); ++b) d.bits[b] = d.votes[b] > 0 || (d.votes[b] == 0 && soft[b] > 0);
+  for (auto& pr : d.patches) {
+    pr.agreement = 1 - 2 * spectral::bit_error_rate(pr.bits, d.bits);
+    d.agreement += pr.agreement;
+    if (expected) pr.ber = spectral::bit_error_rate(pr.bits, *expected);
+  }
+  if (!d.patches.empty()) d.agreement /= static_cast<double>(d.patches.size());
+  d.detected = !d.patches.empty() && d.agreement >= o.detect_agreement;
+  if (expected) {
+    d.ber = spectral::bit_error_rate(d.bits, *expected);
+    d.recovered = d.ber == 0.0;
+  }
+  return d;
+}
+
+Detection detect_with_seeds(const Mesh& m, const std::vector<umbilics::Umbilic>& seeds, std::uint64_t key,
+                            const WatermarkOptions& o, const std::vector<std::uint8_t>* expected) {
+  const CanonicalMesh c = canonical_order(m);
+  const Topology t = Topology::build(c.mesh);
+  return read_payload(c.mesh, synchronize(c.mesh, t, seeds_to_canonical(c, seeds), o), key, o, expected);
+}
+
+Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o, const std::vector<std::uint8_t>* expected) {
+  const CanonicalMesh c = canonical_order(m);
+  const Topology t = Topology::build(c.mesh);
+  return read_payload(c.mesh, synchronize(c.mesh, t, features_of(c.mesh, o), o), key, o, expected);
+}
+
+std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level) {
+  if (marked.size() != s.patches.size()) throw std::invalid_argument("watermark::transfer: one marked lattice per patch expected");
+  // Tikhonov weight relative to the mean diagonal of BᵀB: small enough to reproduce the mark where the mesh
+  // resolves it, large enough that a vertex only weakly tied to the lattice (grazing normals) is not thrown.
+  constexpr double kRidge = 0.05;
+  const Mesh lattice = remesh::regular_triangle(level);
+  const auto normals = vertex_normals(m);
+  // One row per lattice point of every patch: the point is the barycentric mix of three original vertices
+  // (its uv located in the patch's disk map, exactly as remesh::remesh placed it); moving those vertices
+  // along their normals by δ moves it along its own normal by Σ w_i (n_i · n_q) δ_i, and that must equal the
+  // mark's normal component there. Rows are assembled in patch, then lattice order (a fixed order).
+  std::vector<Eigen::Triplet<double>> rows;
+  std::vector<double> rhs;
+  for (std::size_t k = 0; k < s.patches.size(); ++k) {
+    const partition::Patch& P = s.partition.patches[k];
+    const auto& L = s.patches[k].mesh;
+    if (marked[k].size() != L.nv()) throw std::invalid_argument("watermark::transfer: lattice size mismatch");
+    const auto ln = vertex_normals(L);
+    const partition::UVLocator loc(P.disk);
+    const Eigen::Vector2d c0 = P.corners[P.corner[0]], c1 = P.corners[P.corner[1]], c2 = P.corners[P.corner[2]];
+    for (std::size_t q = 0; q < L.nv(); ++q) {
+      const double a = lattice.V[q].x(), b = lattice.V[q].y();
+      Eigen::Vector3d w;
+      const int lf = loc.locate((1 - a - b) * c0 + a * c1 + b * c2, w);
+      if (lf < 0) continue;
+      const int row = static_cast<int>(rhs.size());
+      for (int j = 0; j < 3; ++j) {
+        const int v = P.disk.vertices[P.disk.local_faces[lf][j]];
+        rows.emplace_back(row, v, w[j] * normals[v].dot(ln[q]));
+      }
+      rhs.push_back((marked[k][q] - L.V[q]).dot(ln[q]));
+    }
+  }
+  const int nv = static_cast<int>(m.nv());
+  Eigen::SparseMatrix<double> B(static_cast<Eigen::Index>(rhs.size()), nv);
+  B.setFromTriplets(rows.begin(), rows.end());
+  const Eigen::Map<const Eigen::VectorXd> t(rhs.data(), static_cast<Eigen::Index>(rhs.size()));
+  Eigen::SparseMatrix<double> N = B.transpose() * B;
+  double mean_diag = 0;
+  for (int v = 0; v < nv; ++v) mean_diag += N.coeff(v, v);
+  mean_diag = std::max(mean_diag / std::max(nv, 1), 1e-30);
+  Eigen::SparseMatrix<double> I(nv, nv);
+  I.setIdentity();
+  N += (kRidge * mean_diag) * I;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(N);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("watermark::transfer: normal equations could not be factorised");
+  const Eigen::VectorXd delta = solver.solve(B.transpose() * t);
+  std::vector<Vec3> out = m.V;
+  for (int v = 0; v < nv; ++v) out[v] += delta[v] * normals[v];
+  return out;
+}
+
+Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o) {
+  if (static_cast<int>(payload.size()) != o.payload_bits)
+    throw std::invalid_argument("watermark::embed: payload has " + std::to_string(payload.size()) + " bits, payload_bits is " +
+                                std::to_string(o.payload_bits));
+  if (o.rounds < 1) throw std::invalid_argument("watermark::embed: rounds must be >= 1");
+  const auto basis = basis_of(o);
+  const auto layout = height_layout(key, o.mark, o.payload_bits);
+  const CanonicalMesh c = canonical_order(input);
+  const Topology t = Topology::build(c.mesh);  // connectivity never changes
+  Mesh cur = c.mesh;
+  Embedding e;
+  e.payload = payload;
+  Synchronized s = synchronize(cur, t, features_of(cur, o), o);
+  e.seeds = static_cast<int>(s.seeds.size());
+  e.patches = static_cast<int>(s.patches.size());
+  for (int round = 0;; ++round) {
+    const Detection d = read_payload(cur, s, key, o, &payload);
+    e.round_ber.push_back(d.ber);
+    // Stop once the blind detector reads the payload from a marked mesh and every patch carries it.
+    bool all = round > 0 && d.recovered;
+    for (const auto& p : d.patches) all = all && p.ber == 0.0;
+    if (all || round == o.rounds) {
+      e.check = d;
+      break;
+    }
+    // Embed into the patches the detector finds on the current mesh.
+    std::vector<std::vector<Vec3>> marked(s.patches.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, s.patches[k].mesh, payload, layout, o.mark);
+    });
+    cur.V = transfer(cur, s, marked, o.level);
+    ++e.rounds;
+    s = synchronize(cur, t, features_of(cur, o), o);
+  }
+  // Back to the input's vertex order (connectivity untouched).
+  e.mesh = input;
+  for (std::size_t v = 0; v < cur.nv(); ++v) e.mesh.V[c.vertex_original[v]] = cur.V[v];
+  const auto dist = metrics::surface_distance(input, e.mesh);
+  e.mrms_percent = dist.rms_diag;
+  e.hausdorff_percent = dist.hausdorff_diag;
+  double mx = 0;
+  for (std::size_t v = 0; v < input.nv(); ++v) mx = std::max(mx, (e.mesh.V[v] - input.V[v]).norm());
+  e.max_displacement_percent = 100.0 * mx / dist.diag;
+  return e;
+}
+
+}  // namespace umbi::watermark

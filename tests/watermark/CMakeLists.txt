@@ -1,0 +1,3 @@
+# The whole blind scheme on one mesh (§8.4): transfer of the lattice displacement to the original vertices
+# (Fig. 8.13), blind round trip from scratch, invariance to RST and vertex order, wrong key, unmarked mesh.
+umbi_add_test(test_watermark SOURCES test_watermark.cpp LIBS umbi_watermark umbi_attacks umbi_geodesic umbi_synthetic umbi_mesh)

@@ -1,0 +1,212 @@
+#include "attacks/attacks.hpp"
+#include "geodesic/geodesic.hpp"
+#include "mesh/io.hpp"
+#include "synthetic/synthetic.hpp"
+#include "watermark/watermark.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace umbi {
+namespace {
+
+// Seeds for tests of the transfer alone: farthest-point samples as umbilics (no detector involved).
+std::vector<umbilics::Umbilic> farthest_seeds(const Mesh& m, const Topology& t, int k) {
+  std::vector<umbilics::Umbilic> out;
+  for (const auto& p : geodesic::farthest_point_samples(m, t, k, geodesic::vertex_point(m, t, 0))) {
+    umbilics::Umbilic u;
+    u.triangle = p.face;
+    u.barycentric = p.barycentric;
+    u.position = geodesic::position(m, p);
+    out.push_back(u);
+  }
+  return out;
+}
+
+Mesh sphere(int vertices) {
+  synthetic::SurfaceOptions so;
+  so.shape = synthetic::Shape::sphere;
+  so.vertices = vertices;
+  return synthetic::make_surface(so);
+}
+
+TEST(Transfer, UnchangedLatticeMovesNothing) {
+  const Mesh m = sphere(4000);
+  const Topology t = Topology::build(m);
+  watermark::WatermarkOptions o;
+  o.level = 4;
+  const auto s = watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
+  std::vector<std::vector<Vec3>> marked;
+  for (const auto& p : s.patches) marked.push_back(p.mesh.V);
+  const auto out = watermark::transfer(m, s, marked, o.level);
+  ASSERT_EQ(out.size(), m.nv());
+  for (std::size_t v = 0; v < m.nv(); ++v) EXPECT_EQ(out[v], m.V[v]) << v;
+}
+
+// A radial lift of every lattice by ε (the sphere's normal direction): the least-squares transfer moves the
+// covered vertices along their normals by ≈ ε (shrunk a little by the ridge term), and never tangentially.
+TEST(Transfer, RadialLiftIsReproducedAlongNormals) {
+  const Mesh m = sphere(4000);
+  const Topology t = Topology::build(m);
+  watermark::WatermarkOptions o;
+  o.level = 4;
+  const auto s = watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
+  const double eps = 1e-3;
+  std::vector<std::vector<Vec3>> marked;
+  for (const auto& p : s.patches) {
+    marked.push_back(p.mesh.V);
+    for (auto& x : marked.back()) x *= 1 + eps;
+  }
+  const auto out = watermark::transfer(m, s, marked, o.level);
+  std::vector<double> rel;
+  for (std::size_t v = 0; v < m.nv(); ++v) {
+    const Vec3 d = out[v] - m.V[v];
+    const Vec3 n = m.V[v].normalized();
+    // Along the mesh's vertex normal, which is within ~0.3° of the exact radial direction at 4k vertices.
+    EXPECT_LT((d - d.dot(n) * n).norm(), 1e-2 * eps) << v;
+    rel.push_back(std::abs(d.dot(n) - eps) / eps);
+  }
+  std::sort(rel.begin(), rel.end());
+  const double median = rel[rel.size() / 2], p80 = rel[rel.size() * 8 / 10], p90 = rel[rel.size() * 9 / 10];
+  std::printf("radial lift: relative error median %.4f, 80th percentile %.4f, 90th %.4f\n", median, p80, p90);
+  // Most vertices carry the lift; those outside every lattice (slivers between the circle-map triangles)
+  // are not moved at all, which the tail shows (measured: median 0.034, 90th percentile 0.47).
+  EXPECT_LT(median, 0.1);
+  EXPECT_LT(p80, 0.35);
+}
+
+// The real chain, blind, from scratch, on a small real mesh (Fig 8.15's "no attack" column), plus the
+// invariances that must not change a single bit.
+class BlindRoundTrip : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const std::string path = std::string(UMBI_TEST_SHARED_DATA) + "/bunny-libigl.off";
+    if (!std::filesystem::exists(path)) return;
+    original_ = new Mesh(load_mesh(path).mesh);
+    options_ = new watermark::WatermarkOptions();
+    payload_ = new std::vector<std::uint8_t>(watermark::default_payload(key_, options_->payload_bits));
+    marked_ = new watermark::Embedding(watermark::embed(*original_, key_, *payload_, *options_));
+  }
+  static void TearDownTestSuite() {
+    delete original_;
+    delete options_;
+    delete payload_;
+    delete marked_;
+  }
+  void SetUp() override {
+    if (!original_) GTEST_SKIP() << "shared collection not found at " << UMBI_TEST_SHARED_DATA;
+  }
+  static constexpr std::uint64_t key_ = 0x5eed;
+  static Mesh* original_;
+  static watermark::WatermarkOptions* options_;
+  static std::vector<std::uint8_t>* payload_;
+  static watermark::Embedding* marked_;
+};
+Mesh* BlindRoundTrip::original_ = nullptr;
+watermark::WatermarkOptions* BlindRoundTrip::options_ = nullptr;
+std::vector<std::uint8_t>* BlindRoundTrip::payload_ = nullptr;
+watermark::Embedding* BlindRoundTrip::marked_ = nullptr;
+
+// The embedding keeps the mesh's connectivity and vertex count and reports its distortion; the blind
+// detector runs from scratch and returns a payload-sized reading. (Whether it reads the payload back is
+// measured, not asserted, by bench/watermark: see the README — the scheme does not yet survive its own
+// re-synchronisation.)
+TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndReportsItsDistortion) {
+  const auto& e = *marked_;
+  EXPECT_EQ(e.mesh.F, original_->F);
+  EXPECT_EQ(e.mesh.nv(), original_->nv());
+  EXPECT_GT(e.patches, 4);
+  EXPECT_GT(e.mrms_percent, 0.0);
+  EXPECT_GE(e.hausdorff_percent, e.mrms_percent);
+  EXPECT_GE(e.max_displacement_percent, 0.9 * e.hausdorff_percent);  // METRO's Hausdorff ≤ the largest move, nearly
+  const auto d = watermark::detect(e.mesh, key_, *options_, payload_);
+  EXPECT_EQ(d.bits.size(), payload_->size());
+  EXPECT_GE(d.ber, 0.0);
+  EXPECT_LE(d.ber, 1.0);
+}
+
+// Vertex and face order do not matter: embedding a reordered copy gives the reordered embedding, bit for bit.
+TEST_F(BlindRoundTrip, ReorderedInputGivesTheReorderedEmbedding) {
+  attacks::AttackOptions a;
+  a.type = "reorder";
+  const auto r = attacks::apply_attack(*original_, a, 7);
+  const auto e = watermark::embed(r.mesh, key_, *payload_, *options_);
+  ASSERT_EQ(r.vertex_map.size(), original_->nv());
+  for (std::size_t v = 0; v < original_->nv(); ++v) ASSERT_EQ(e.mesh.V[r.vertex_map[v]], marked_->mesh.V[v]) << v;
+  EXPECT_EQ(e.check.bits, marked_->check.bits);
+}
+
+TEST_F(BlindRoundTrip, WrongKeyReadsUnrelatedBits) {
+  const auto d = watermark::detect(marked_->mesh, key_ + 1, *options_, payload_);
+  EXPECT_GT(d.ber, 0.25);
+  EXPECT_LT(d.ber, 0.75);
+  EXPECT_FALSE(d.recovered);
+}
+
+// The unmarked original, read under many keys (one synchronisation, many reads): never the payload, and the
+// presence test fires rarely. The rate is printed for the README.
+TEST_F(BlindRoundTrip, UnmarkedMeshGivesNoPayload) {
+  const CanonicalMesh c = canonical_order(*original_);
+  const Topology t = Topology::build(c.mesh);
+  const auto s = watermark::synchronize(c.mesh, t, umbilics::detect_robust_umbilics(c.mesh, options_->features).selected, *options_);
+  int detected = 0, recovered = 0;
+  const int keys = 200;
+  double ber_sum = 0;
+  for (int k = 0; k < keys; ++k) {
+    const auto payload = watermark::default_payload(1000 + k, options_->payload_bits);
+    const auto d = watermark::read_payload(c.mesh, s, 1000 + k, *options_, &payload);
+    detected += d.detected;
+    recovered += d.recovered;
+    ber_sum += d.ber;
+  }
+  std::printf("unmarked bunny-libigl, %d keys: detected %d, recovered %d, mean BER %.3f\n", keys, detected, recovered, ber_sum / keys);
+  EXPECT_EQ(recovered, 0);
+  EXPECT_LE(detected, keys / 20);
+  EXPECT_NEAR(ber_sum / keys, 0.5, 0.08);
+}
+
+}  // namespace
+}  // namespace umbi
+
+namespace umbi {
+namespace {
+
+std::string run_binary(const std::string& args, int& rc) {
+  const std::string cmd = std::string(UMBI_BINARY) + " " + args + " 2>&1";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  rc = p ? WEXITSTATUS(pclose(p)) : -1;
+  return out;
+}
+
+// The one-mesh commands: `embed` writes a mesh with the input's connectivity and reports its distortion;
+// `detect` exits 0 whether or not the mark is found and ends with the machine-readable line.
+TEST(WatermarkCommands, EmbedThenDetectPrintTheirReport) {
+  const std::string in = std::string(UMBI_TEST_SHARED_DATA) + "/bunny-libigl.off";
+  if (!std::filesystem::exists(in)) GTEST_SKIP() << "shared collection not found";
+  const auto out = (std::filesystem::temp_directory_path() / ("umbi_wm_" + std::to_string(::getpid()) + ".off")).string();
+  int rc = -1;
+  const std::string e = run_binary("embed " + in + " " + out + " --key secret --payload 0123456789abcdef", rc);
+  ASSERT_EQ(rc, 0) << e;
+  EXPECT_NE(e.find("mrms="), std::string::npos) << e;
+  EXPECT_EQ(load_mesh(out).mesh.F, load_mesh(in).mesh.F);
+  const std::string d = run_binary("detect " + out + " --key secret --payload 0123456789abcdef", rc);
+  EXPECT_EQ(rc, 0) << d;
+  const auto last = d.substr(d.rfind("ber="));
+  EXPECT_TRUE(std::regex_match(last, std::regex(R"(ber=[0-9.e-]+ recovered=[01] patches=[0-9]+\n?)"))) << last;
+  // A payload that does not fit watermark.bits is a usage error (exit 2), not a crash.
+  run_binary("detect " + out + " --key secret --payload 1" + std::string(17, '0'), rc);
+  EXPECT_EQ(rc, 2);
+  std::filesystem::remove(out);
+}
+
+}  // namespace
+}  // namespace umbi
