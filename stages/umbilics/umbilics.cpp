@@ -154,19 +154,18 @@ void set_gradient(const Mesh& m, const Vec3& e1, const Vec3& e2, const Eigen::Ma
   if (separatrices) u.separatrix_angles = separatrix_angles(u.a, u.b, u.c, u.d);
 }
 
-// Least-squares refinement of one umbilic (DetectOptions::refine_*): see the header.
-void refine_umbilic(const Mesh& m, const Topology& t, const std::vector<VertexFrame>& fr,
-                    const curvature::CurvatureField& field, double R, bool separatrices, Umbilic& u) {
-  const int f0 = u.triangle;
-  const int A = m.F[f0][0], B = m.F[f0][1], C = m.F[f0][2];
-  const Vec3 e1 = (m.V[B] - m.V[A]).normalized();
-  const Vec3 e3 = (m.V[B] - m.V[A]).cross(m.V[C] - m.V[A]).normalized();
-  const Vec3 e2 = e3.cross(e1);
-  const Vec3 p0 = u.position;
-  // Vertices within R of p0, reached through the mesh from the triangle (so the other side of a thin part
-  // is not taken), facing the same way.
-  std::vector<int> region{A, B, C}, stack{A, B, C};
-  std::vector<int> seen{A, B, C};
+// Mesh-connected vertices within R of p (seeds: the triangle's corners, in corner order; a depth-first walk in
+// a fixed order), kept when `facing(w)` holds — reached through the mesh so that the other side of a thin
+// part is not taken.
+std::vector<int> disc_region(const Mesh& m, const Topology& t, int tri, const Vec3& p, double R,
+                             const std::function<bool(int)>& facing) {
+  std::vector<int> region, stack;
+  std::vector<int> seen;
+  for (int k = 0; k < 3; ++k) {
+    region.push_back(m.F[tri][k]);
+    stack.push_back(m.F[tri][k]);
+    seen.push_back(m.F[tri][k]);
+  }
   std::sort(seen.begin(), seen.end());
   while (!stack.empty()) {
     const int v = stack.back();
@@ -176,11 +175,25 @@ void refine_umbilic(const Mesh& m, const Topology& t, const std::vector<VertexFr
       auto it = std::lower_bound(seen.begin(), seen.end(), w);
       if (it != seen.end() && *it == w) continue;
       seen.insert(it, w);
-      if ((m.V[w] - p0).norm() > R || fr[w].n.dot(e3) < 0.5) continue;
+      if ((m.V[w] - p).norm() > R || !facing(w)) continue;
       region.push_back(w);
       stack.push_back(w);
     }
   }
+  return region;
+}
+
+// Least-squares refinement of one umbilic (DetectOptions::refine_*): see the header.
+void refine_umbilic(const Mesh& m, const Topology& t, const std::vector<VertexFrame>& fr,
+                    const curvature::CurvatureField& field, double R, bool separatrices, Umbilic& u) {
+  const int f0 = u.triangle;
+  const int A = m.F[f0][0], B = m.F[f0][1], C = m.F[f0][2];
+  const Vec3 e1 = (m.V[B] - m.V[A]).normalized();
+  const Vec3 e3 = (m.V[B] - m.V[A]).cross(m.V[C] - m.V[A]).normalized();
+  const Vec3 e2 = e3.cross(e1);
+  const Vec3 p0 = u.position;
+  // Vertices within R of p0 facing the same way.
+  const std::vector<int> region = disc_region(m, t, f0, p0, R, [&](int w) { return fr[w].n.dot(e3) >= 0.5; });
   if (region.size() < 12) return;
   // Weighted least squares, basis 1, x, y, x², xy, y² (coordinates scaled by R for conditioning).
   Eigen::MatrixXd M(region.size(), 6);
@@ -553,35 +566,6 @@ class PointGrid {
 };
 
 
-// Mesh-connected vertices within R of p facing like n (seeds: the triangle's corners).
-std::vector<int> disc_region(const Mesh& m, const Topology& t, const std::vector<Vec3>* normals, int tri, const Vec3& p,
-                             const Vec3& n, double R) {
-  std::vector<int> region, stack;
-  std::vector<int> seen;
-  for (int k = 0; k < 3; ++k) {
-    region.push_back(m.F[tri][k]);
-    stack.push_back(m.F[tri][k]);
-    seen.push_back(m.F[tri][k]);
-  }
-  std::sort(seen.begin(), seen.end());
-  while (!stack.empty()) {
-    const int v = stack.back();
-    stack.pop_back();
-    for (int k = t.vv_offset[v]; k < t.vv_offset[v + 1]; ++k) {
-      const int w = t.vv[k];
-      auto it = std::lower_bound(seen.begin(), seen.end(), w);
-      if (it != seen.end() && *it == w) continue;
-      seen.insert(it, w);
-      if ((m.V[w] - p).norm() > R) continue;
-      if (normals && (*normals)[w].dot(n) < 0.5) continue;
-      region.push_back(w);
-      stack.push_back(w);
-    }
-  }
-  return region;
-}
-
-
 // SelectOptions::refine_edges: the umbilic of a degree-4 height-function fit. Returns false (u unchanged)
 // when the fit is under-determined, Newton fails, or the zero is far or of the other type.
 bool refine_by_jet(const Mesh& m, const Topology& t, const std::vector<Vec3>& normals, double R, Umbilic& u) {
@@ -589,7 +573,7 @@ bool refine_by_jet(const Mesh& m, const Topology& t, const std::vector<Vec3>& no
   const Vec3 n = (m.V[F0[1]] - m.V[F0[0]]).cross(m.V[F0[2]] - m.V[F0[0]]).normalized();
   const Vec3 e1 = any_tangent(n), e2 = n.cross(e1);
   const Vec3 p0 = u.position;
-  const std::vector<int> region = disc_region(m, t, &normals, u.triangle, p0, n, R);
+  const std::vector<int> region = disc_region(m, t, u.triangle, p0, R, [&](int w) { return normals[w].dot(n) >= 0.5; });
   constexpr int kTerms = 15;  // x^i y^j, i + j <= 4
   if (static_cast<int>(region.size()) < 2 * kTerms) return false;
   Eigen::MatrixXd M(region.size(), kTerms);
