@@ -22,9 +22,11 @@
 namespace umbi::watermark {
 
 struct HeightOptions {
-  int first = 20;         // first watermarked eigenvector (Fig. 8.16's "force": 20, 50, 90)
+  // First watermarked eigenvector (Fig. 8.16's "force": 20, 50, 90 — the higher, the less visible). 150 by
+  // default: at 20 the mark costs MRMS 1.1 % of the diagonal on bunny00 and horse, at 150 about 0.04 %.
+  int first = 150;
   int components = 200;   // eigenvectors used from `first` on: ⌊components/3⌋ triplets
-  double strength = 0.5;  // margin: the median moves to m ± strength·h, h = half the triplet's range, (0, 1]
+  double strength = 0.3;  // margin: the median moves to m ± strength·h, h = half the triplet's range, (0, 1]
   int iterations = 4;     // correction rounds (re-read, re-target) of the normal-only displacement, ≥ 1
 };
 

@@ -59,7 +59,7 @@ struct WatermarkOptions {
   spectral::Laplacian laplacian = spectral::Laplacian::kCombinatorial;
   HeightOptions mark;                     // band (first, components), strength, correction rounds
   int payload_bits = 64;                  // payload length
-  int rounds = 3;                         // embed → blind detect → re-embed rounds, ≥ 1
+  int rounds = 2;                         // embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion)
   // A watermark is declared present when the patches' mean agreement with the decoded payload reaches this
   // (1 = every patch reads the same payload; ≈ 1/√patches on an unmarked mesh).
   double detect_agreement = 0.75;
