@@ -531,6 +531,18 @@ void finalize(const Mesh& m, const Topology& t, Partition& out, const PartitionO
           }
         }
         std::array<Eigen::Vector2d, 3> cuv;
+        // Takes a triangle map that succeeded, with its corner vertices and their uv (`cuv`, filled by the map).
+        // `corners` by reference: it is read after the map has filled it.
+        auto adopt = [&](DiskMap&& d, const std::array<int, 3>& corners) {
+          if (!d.ok) return;
+          P.disk = std::move(d);
+          P.triangle_map = true;
+          P.corner_vertex = corners;
+          for (int k = 0; k < 3; ++k) P.corners[k] = cuv[k];
+          P.corner = cross2(P.corners[1] - P.corners[0], P.corners[2] - P.corners[0]) >= 0 ? std::array<int, 3>{0, 1, 2}
+                                                                                              : std::array<int, 3>{0, 2, 1};
+          P.bijective = P.disk.flipped == 0;
+        };
         // Preferred: sides = the interfaces with the three neighbours (so two neighbours parameterize the same
         // polyline by arc length and their lattice rows agree), the short junction runs between interfaces
         // collapsed onto the triangle's vertices.
@@ -539,31 +551,9 @@ void finalize(const Mesh& m, const Topology& t, Partition& out, const PartitionO
           const BoundaryPlacer place = [&](const std::vector<int>& loop, std::vector<Eigen::Vector2d>& uv) {
             return place_on_interfaces(m, t, owner, p, P, loop, uv, cuv, jv);
           };
-          DiskMap d = harmonic_boundary_map(m, P.faces, place, o.harmonic);
-          if (d.ok) {
-            P.disk = std::move(d);
-            P.triangle_map = true;
-            P.corner_vertex = jv;
-            for (int k = 0; k < 3; ++k) P.corners[k] = cuv[k];
-            P.corner = cross2(P.corners[1] - P.corners[0], P.corners[2] - P.corners[0]) >= 0
-                           ? std::array<int, 3>{0, 1, 2}
-                           : std::array<int, 3>{0, 2, 1};
-            P.bijective = P.disk.flipped == 0;
-          }
+          adopt(harmonic_boundary_map(m, P.faces, place, o.harmonic), jv);
         }
-        if (!P.triangle_map && cv[0] >= 0) {
-          DiskMap d = harmonic_triangle_map(m, P.faces, cv, cuv, o.harmonic);
-          if (d.ok) {
-            P.disk = std::move(d);
-            P.triangle_map = true;
-            P.corner_vertex = cv;
-            for (int k = 0; k < 3; ++k) P.corners[k] = cuv[k];
-            P.corner = cross2(P.corners[1] - P.corners[0], P.corners[2] - P.corners[0]) >= 0
-                           ? std::array<int, 3>{0, 1, 2}
-                           : std::array<int, 3>{0, 2, 1};
-            P.bijective = P.disk.flipped == 0;
-          }
-        }
+        if (!P.triangle_map && cv[0] >= 0) adopt(harmonic_triangle_map(m, P.faces, cv, cuv, o.harmonic), cv);
       }
       // Distortion over the final faces, in the map the lattice goes through.
       const std::vector<Eigen::Vector2d> sv = face_singular_values(m, P.disk);

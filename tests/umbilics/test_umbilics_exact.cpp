@@ -282,20 +282,27 @@ TEST(Simplification, CancelsAdjacentWedgeTrisectorPairOnly) {
   }
 }
 
+// Hand-made selection inputs: a fake mesh of which only the bounding box (diagonal 10) matters to
+// select_robust, and an umbilic of given position, type and mean curvature on its one face.
+Mesh selection_box() {
+  Mesh m;
+  m.V = {Vec3(0, 0, 0), Vec3(10, 0, 0)};
+  m.F = {{0, 1, 1}};
+  return m;
+}
+Umbilic umb(Vec3 p, bool wedge, double H) {
+  Umbilic u;
+  u.position = p;
+  u.wedge = wedge;
+  u.H = H;
+  u.triangle = 0;
+  return u;
+}
+
 // Selection on hand-made scale lists: a point seen at every scale beats one seen at two; NMS keeps the
 // larger |H| of two nearby robust points; types must agree to count.
 TEST(Selection, ScoresAndNonMaximumSuppression) {
-  Mesh m;  // only its bounding box (diagonal 10) matters to select_robust
-  m.V = {Vec3(0, 0, 0), Vec3(10, 0, 0)};
-  m.F = {{0, 1, 1}};
-  auto umb = [](Vec3 p, bool wedge, double H) {
-    Umbilic u;
-    u.position = p;
-    u.wedge = wedge;
-    u.H = H;
-    u.triangle = 0;
-    return u;
-  };
+  const Mesh m = selection_box();
   std::vector<ScaleUmbilics> scales(15);
   for (int s = 0; s < 15; ++s) {
     scales[s].radius_percent = s;
@@ -334,17 +341,7 @@ TEST(Selection, ScoresAndNonMaximumSuppression) {
 // Only scales of at least vote_min_percent vote; rank_by_score puts the more persistent point first in the
 // NMS even against a larger |H|; max_selected caps the output in rank order.
 TEST(Selection, VotingScalesRankAndCap) {
-  Mesh m;  // diagonal 10
-  m.V = {Vec3(0, 0, 0), Vec3(10, 0, 0)};
-  m.F = {{0, 1, 1}};
-  auto umb = [](Vec3 p, bool wedge, double H) {
-    Umbilic u;
-    u.position = p;
-    u.wedge = wedge;
-    u.H = H;
-    u.triangle = 0;
-    return u;
-  };
+  const Mesh m = selection_box();
   std::vector<ScaleUmbilics> scales(15);
   for (int s = 0; s < 15; ++s) {
     scales[s].radius_percent = s;
