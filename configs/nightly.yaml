@@ -1,12 +1,12 @@
-# Nightly regression grid: small enough for ~10 minutes on 2 cores, yet it runs every stage of `features`
-# (load, attack, distance, multi-scale curvature, umbilics, selection, export) under every attack type.
-#   ./umbi run configs/nightly.yaml                     → results/nightly/{cells.csv, fig8_14.csv}
-#   ./umbi regress --baseline bench/baselines/nightly --current results/nightly
-# Refresh the committed baseline after an intended change of results (then commit only the CSVs):
-#   ./umbi run configs/nightly.yaml --no-resume --output bench/baselines/nightly && rm -rf bench/baselines/nightly/artefacts
+# Nightly regression, part 1 of the suite configs/nightly*.yaml: every stage of `features` (load, attack,
+# distance, multi-scale curvature, umbilics, selection, export) under every attack type. The suite runs in
+# one command and regresses in one (the folders results/nightly/{features,watermark,cho} are compared by name):
+#   ./umbi run configs/nightly*.yaml
+#   ./umbi regress --baseline bench/baselines/nightly --current results/nightly --absolute-column ber=0.02
+# Refresh the committed baseline after an intended change of results (bench/baselines/README.md).
 name: nightly
 seed: 2027
-output: results/nightly
+output: results/nightly/features
 pipeline: features
 datasets:
   - {name: ellipsoid, synthetic: {shape: ellipsoid, axes: [3, 2, 1], vertices: 12000, sampling: jittered}}

@@ -8,7 +8,10 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+
+namespace fs = std::filesystem;
 
 namespace engine {
 
@@ -41,13 +44,15 @@ int run_cli(Application& app, int argc, char** argv) {
 
   // run
   RunSettings rs;
-  std::string run_config;
+  std::vector<std::string> run_configs;
   std::vector<std::string> sets;
   std::string shard;
-  auto* run = cli.add_subcommand("run", "run every cell of an experiment config (resumes an interrupted run)");
-  run->add_option("config", run_config, "experiment YAML")->required()->check(CLI::ExistingFile);
+  auto* run = cli.add_subcommand("run", "run every cell of experiment configs, one after the other (resumes an interrupted run)");
+  run->add_option("config", run_configs, "experiment YAML (several: a suite, e.g. configs/nightly*.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("--threads", rs.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
-  run->add_option("--output", rs.output, "output folder (default: the config's output)");
+  run->add_option("--output", rs.output, "output folder (default: the config's output; with several configs, DIR/<last part of each one's output>)");
   run->add_option("--cell", rs.only_cells, "run only this cell (id or index; repeatable)");
   run->add_option("--set", sets, "override a parameter: name=value (repeatable)");
   run->add_option("--shard", shard, "run shard I/N of the cells (0-based I)");
@@ -96,14 +101,41 @@ int run_cli(Application& app, int argc, char** argv) {
           return 2;
         }
       }
-      const Experiment x = load_experiment_file(run_config, schema, sets);
-      rs.config_path = run_config;
-      rs.data_roots = data_roots(root_flags, app.default_data_roots);
-      const auto sum = run_experiment(x, app.pipelines.at(x.pipeline), rs);
-      write_manifest(sum.output, x, run_config, sets);
-      spdlog::info("{}: {} cells, {} ok, {} failed ({} run now, {} resumed); results in {}/cells.csv", x.name, sum.total,
-                   sum.ok, sum.failed, sum.ran, sum.skipped, sum.output);
-      return sum.failed ? 1 : 0;
+      // A suite (several configs, e.g. the nightly's one per pipeline) is read whole before anything runs, so
+      // a typo in the last config costs nothing; then the experiments run one after the other.
+      const bool suite = run_configs.size() > 1;
+      if (suite && (!rs.only_cells.empty() || rs.shard_count > 1)) {
+        std::cerr << "--cell and --shard take one config: cell ids and shards are per experiment\n";
+        return 2;
+      }
+      std::vector<Experiment> xs;
+      std::vector<RunSettings> settings;
+      for (const auto& config : run_configs) {
+        xs.push_back(load_experiment_file(config, schema, sets));
+        RunSettings r = rs;
+        r.config_path = config;
+        r.data_roots = data_roots(root_flags, app.default_data_roots);
+        if (suite && !rs.output.empty()) {
+          fs::path own = fs::path(xs.back().output).lexically_normal();
+          if (own.filename().empty()) own = own.parent_path();  // "results/nightly/features/"
+          r.output = (fs::path(rs.output) / own.filename()).string();
+        }
+        for (std::size_t i = 0; i + 1 < xs.size(); ++i)
+          if (fs::path(output_folder(xs[i], settings[i])).lexically_normal() == fs::path(output_folder(xs.back(), r)).lexically_normal()) {
+            std::cerr << config << ": writes to " << output_folder(xs.back(), r) << " as " << run_configs[i] << " does\n";
+            return 2;
+          }
+        settings.push_back(std::move(r));
+      }
+      int rc = 0;
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        const auto sum = run_experiment(xs[i], app.pipelines.at(xs[i].pipeline), settings[i]);
+        write_manifest(sum.output, xs[i], run_configs[i], sets);
+        spdlog::info("{}: {} cells, {} ok, {} failed ({} run now, {} resumed); results in {}/cells.csv", xs[i].name, sum.total,
+                     sum.ok, sum.failed, sum.ran, sum.skipped, sum.output);
+        if (sum.failed) rc = 1;
+      }
+      return rc;
     }
     if (*validate) {
       const Experiment x = load_experiment_file(val_config, schema, val_sets);

@@ -210,7 +210,7 @@ void add_ops_commands(CLI::App& cli, Application& app, int& exit_code, std::vect
   struct RegressArgs {
     std::string baseline, current;
     RegressOptions o;
-    std::vector<std::string> per_column;
+    std::vector<std::string> per_column, per_column_absolute;
   };
   auto ra = std::make_shared<RegressArgs>();
   auto* reg = cli.add_subcommand("regress", "compare a result folder with a baseline; exit 1 on a regression");
@@ -220,15 +220,20 @@ void add_ops_commands(CLI::App& cli, Application& app, int& exit_code, std::vect
       ->check(CLI::NonNegativeNumber);
   reg->add_option("--absolute", ra->o.absolute, "absolute tolerance floor (default 1e-12)")->check(CLI::NonNegativeNumber);
   reg->add_option("--tolerance-column", ra->per_column, "per-column relative tolerance column=value (repeatable)");
+  reg->add_option("--absolute-column", ra->per_column_absolute, "per-column absolute tolerance column=value, e.g. ber=0.02 (repeatable)");
   reg->add_flag("--strict", ra->o.strict, "also fail on changes of columns without a known better direction");
   reg->add_option("--show", ra->o.show, "entries listed per section (default 15)");
   reg->callback([ra, &exit_code] {
     guarded(exit_code, [&] {
-      for (const auto& pc : ra->per_column) {
-        const auto eq = pc.find('=');
-        if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--tolerance-column expects column=value, got '" + pc + "'");
-        ra->o.column_tolerance[pc.substr(0, eq)] = std::stod(pc.substr(eq + 1));
-      }
+      auto per_column = [](const char* flag, const std::vector<std::string>& given, std::map<std::string, double>& to) {
+        for (const auto& pc : given) {
+          const auto eq = pc.find('=');
+          if (eq == std::string::npos || eq == 0) throw std::invalid_argument(std::string(flag) + " expects column=value, got '" + pc + "'");
+          to[pc.substr(0, eq)] = std::stod(pc.substr(eq + 1));
+        }
+      };
+      per_column("--tolerance-column", ra->per_column, ra->o.column_tolerance);
+      per_column("--absolute-column", ra->per_column_absolute, ra->o.column_absolute);
       return regress(ra->baseline, ra->current, ra->o, std::cout);
     });
   });
@@ -243,7 +248,13 @@ void add_ops_commands(CLI::App& cli, Application& app, int& exit_code, std::vect
   rep->add_option("dir", pa->dir, "result folder (with cells.csv)")->required()->check(CLI::ExistingDirectory);
   rep->add_option("--output", pa->o.output, "page folder (default DIR/report)");
   rep->add_option("--gnuplot", pa->o.gnuplot, "gnuplot executable");
-  rep->callback([pa, &exit_code] { guarded(exit_code, [&] { return report(pa->dir, pa->o, std::cout); }); });
+  rep->callback([pa, &app, &exit_code] {
+    guarded(exit_code, [&] {
+      for (const auto& [name, p] : app.pipelines)
+        for (const auto& sp : p.parameters) pa->o.parameter_docs.emplace(sp.name, sp.doc);
+      return report(pa->dir, pa->o, std::cout);
+    });
+  });
 
   // slurm
   struct SlurmArgs {

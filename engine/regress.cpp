@@ -17,9 +17,12 @@ namespace engine {
 Direction column_direction(const std::string& c) {
   // The only place that knows what "better" means. Pipelines' columns: features (repeatability, umbilics
   // counts, Poincaré–Hopf residuals of eq. 8.9's index sum), distortion (rms/hausdorff in % of the
-  // bounding-box diagonal), watermark (ber, Fig 8.15).
-  static const std::set<std::string> higher = {"repeatability"};
-  static const std::set<std::string> lower = {"ber", "rms_diag", "hausdorff_diag", "ph_residual_original", "ph_residual_attacked"};
+  // bounding-box diagonal), watermark and watermark_cho (ber, recovered, detected, the patches' agreement and
+  // exactly read patches, Fig 8.15; the embedding's blind BER and its distortion mrms/hausdorff/max
+  // displacement, Fig 8.16: a more visible mark is worse).
+  static const std::set<std::string> higher = {"repeatability", "recovered", "detected", "agreement", "patches_exact"};
+  static const std::set<std::string> lower = {"ber", "embed_ber", "rms_diag", "mrms_diag", "hausdorff_diag", "max_displacement_diag",
+                                              "ph_residual_original", "ph_residual_attacked"};
   static const std::set<std::string> ignored = {"seconds"};
   static const std::set<std::string> identity = {"cell", "cell_id", "dataset", "attack", "param", "strength", "seed"};
   if (higher.count(c)) return Direction::higher_better;
@@ -97,6 +100,10 @@ class Comparer {
     auto it = o_.column_tolerance.find(col);
     return it == o_.column_tolerance.end() ? o_.tolerance : it->second;
   }
+  double absolute(const std::string& col) const {
+    auto it = o_.column_absolute.find(col);
+    return it == o_.column_absolute.end() ? o_.absolute : it->second;
+  }
 
   // One value of a cell. Numbers within tolerance are equal; known directions decide worse/better.
   void value(const std::string& where, const std::string& col, const std::string& a, const std::string& b) {
@@ -106,7 +113,7 @@ class Comparer {
     const bool num = parse_number(a, x) && parse_number(b, y);
     if (num) {
       const double diff = std::abs(y - x);
-      if (diff <= std::max(o_.absolute, tolerance(col) * std::abs(x))) return;
+      if (diff <= std::max(absolute(col), tolerance(col) * std::abs(x))) return;
       const double sev = diff / std::max(std::abs(x), 1e-12);
       RegressFinding f{where, col, a, b, sev};
       if (d == Direction::higher_better) (y > x ? r_.better : r_.worse).push_back(f);
@@ -302,10 +309,51 @@ void print_section(std::ostream& os, const char* title, std::vector<RegressFindi
   if (v.size() > show) os << "  ... and " << v.size() - show << " more\n";
 }
 
+// The result folders of a suite (`run` with several configs): subfolders holding a cells.csv, by name.
+std::vector<std::string> suite_members(const std::string& dir) {
+  std::vector<std::string> out;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_directory() && fs::exists(e.path() / "cells.csv")) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void add_prefixed(std::vector<RegressFinding>& to, std::vector<RegressFinding> from, const std::string& prefix) {
+  for (auto& f : from) {
+    f.where = prefix + f.where;
+    to.push_back(std::move(f));
+  }
+}
+
 }  // namespace
 
 RegressResult compare_results(const std::string& baseline, const std::string& current, const RegressOptions& o) {
   RegressResult r;
+  if (!fs::exists(fs::path(baseline) / "cells.csv") && !suite_members(baseline).empty()) {
+    // A suite: every member folder of the baseline against the current one of the same name.
+    const auto names_b = suite_members(current);
+    for (const auto& n : suite_members(baseline)) {
+      if (std::find(names_b.begin(), names_b.end(), n) == names_b.end()) {
+        r.worse.push_back({n + "/", "result folder", "present", "missing", 1e300});
+        continue;
+      }
+      RegressResult m = compare_results((fs::path(baseline) / n).string(), (fs::path(current) / n).string(), o);
+      r.baseline_cells += m.baseline_cells;
+      r.current_cells += m.current_cells;
+      r.matched += m.matched;
+      r.missing += m.missing;
+      r.added += m.added;
+      r.by_coordinates += m.by_coordinates;
+      r.tables += m.tables;
+      add_prefixed(r.worse, std::move(m.worse), n + "/");
+      add_prefixed(r.better, std::move(m.better), n + "/");
+      add_prefixed(r.changed, std::move(m.changed), n + "/");
+    }
+    for (const auto& n : names_b)
+      if (!fs::exists(fs::path(baseline) / n / "cells.csv")) r.changed.push_back({n + "/", "result folder", "(absent)", "added", 0.0});
+    return r;
+  }
   const Table A = load_cells(baseline), B = load_cells(current);
   compare_cells(A, B, o, r);
   // Table rows are keyed by their first column (dataset) and any column that is also a column of cells.csv
@@ -333,6 +381,7 @@ int regress(const std::string& baseline, const std::string& current, const Regre
   os << "regress: baseline " << baseline << " (" << r.baseline_cells << " cells) vs current " << current << " ("
      << r.current_cells << " cells), relative tolerance " << fmt(o.tolerance);
   for (const auto& [c, t] : o.column_tolerance) os << ", " << c << " " << fmt(t);
+  for (const auto& [c, t] : o.column_absolute) os << ", " << c << " within " << fmt(t);
   os << (o.strict ? ", strict" : "") << "\n";
   os << "cells: " << r.matched << " matched";
   if (r.by_coordinates) os << " (" << r.by_coordinates << " by dataset/attack/strength: their ids changed, so did a parameter)";

@@ -11,8 +11,8 @@ namespace engine {
 
 // Which way a column is better. The one table of column directions: add a pipeline's new metric here.
 enum class Direction {
-  higher_better,  // repeatability
-  lower_better,   // ber, rms_diag, hausdorff_diag, ph_residual_*
+  higher_better,  // repeatability, recovered, detected, agreement, patches_exact
+  lower_better,   // ber, embed_ber, rms_diag, mrms_diag, hausdorff_diag, max_displacement_diag, ph_residual_*
   ignored,        // seconds (wall time is not a result)
   identity,       // cell, dataset, attack, param, strength, seed, ...: must match, else "changed"
   unknown,        // any other column: a change is reported, and is a regression only with `strict`
@@ -25,6 +25,9 @@ struct RegressOptions {
   double tolerance = 1e-6;                    // relative, e.g. 0.05 = 5 %
   double absolute = 1e-12;                    // absolute floor, in the column's own unit
   std::map<std::string, double> column_tolerance;  // per-column relative tolerance (overrides `tolerance`)
+  // Per-column absolute floor (overrides `absolute`), for quantized metrics: a BER moves in steps of one bit
+  // of the payload (1/64), where a relative tolerance means nothing near 0.
+  std::map<std::string, double> column_absolute;
   bool strict = false;                        // changes in unknown columns and tables count as regressions
   std::size_t show = 15;                      // worst entries listed per section of the report
 };
@@ -44,7 +47,8 @@ struct RegressResult {
   bool regression() const { return !worse.empty(); }
 };
 
-// Compares folder `current` against folder `baseline` (each holding cells.csv and maybe tables). Regressions:
+// Compares folder `current` against folder `baseline` (each holding cells.csv and maybe tables; or a suite:
+// subfolders that do, e.g. nightly/features and nightly/watermark, compared by name, a missing one a regression). Regressions:
 // a known column worse beyond tolerance, ok → failed, a baseline cell or table row missing in current, a
 // table entry weaker ("OK" → "fail", a smaller largest-passing strength; "<s0" is the weakest), and with
 // `strict` any change. Throws std::runtime_error when a folder has no readable cells.csv.

@@ -1,6 +1,7 @@
 #include "report.hpp"
 
 #include "csv.hpp"
+#include "params.hpp"
 
 #include <sys/wait.h>
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
@@ -37,11 +39,15 @@ Axis attack_axis(const std::string& type, const std::string& param) {
 
 struct Metric {
   std::string column, label, yrange;
+  std::string key = "bottom left";  // legend corner: where the curves are not (metrics fall, distortion rises)
 };
 Metric metric_of(const std::string& c) {
-  if (c == "ber") return {c, "bit error rate", "[0:0.55]"};
+  // BER: up to at least chance (0.5); further when a cell reads worse than chance (0.56 happens today).
+  if (c == "ber") return {c, "bit error rate", "[0:0.55<*]"};
   if (c == "repeatability") return {c, "repeatability (fraction of umbilics re-found)", "[0:1.05]"};
-  if (c == "rms_diag") return {c, "RMS distance (% of bbox diagonal)", "[0:*]"};
+  if (c == "rms_diag") return {c, "RMS distance (% of bbox diagonal)", "[0:*]", "top left"};
+  if (c == "mrms_diag") return {c, "MRMS distance (% of bbox diagonal)", "[0:*]", "top left"};
+  if (c == "hausdorff_diag") return {c, "Hausdorff distance (% of bbox diagonal)", "[0:*]", "top left"};
   return {c, c, "[*:*]"};
 }
 
@@ -117,6 +123,110 @@ std::string safe_name(const std::string& s) {
   std::string o;
   for (char ch : s) o += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
   return o;
+}
+
+// A parameter's meaning cut to an axis label: up to the first ':' or ';', and before an unclosed '(' (the
+// docs read "first watermarked eigenvector (the lowest carry the shape; ...)", "margin: the median ...").
+std::string short_meaning(const std::string& doc) {
+  std::string m = doc.substr(0, doc.find_first_of(":;"));
+  if (const auto open = m.rfind('('); open != std::string::npos && m.find(')', open) == std::string::npos) m = m.substr(0, open);
+  while (!m.empty() && m.back() == ' ') m.pop_back();
+  return m.size() > 45 ? "" : m;
+}
+
+// Points of one line: x → the panels' values of every cell at that x (a point is their mean, e.g. over two
+// attack schemes sharing a strength, or over the attacks of one embedding).
+using Points = std::map<double, std::vector<std::vector<double>>>;
+double mean_of(const std::vector<std::vector<double>>& cells, std::size_t panel) {
+  double sum = 0;
+  for (const auto& v : cells) sum += v[panel];
+  return sum / static_cast<double>(cells.size());
+}
+
+// One figure: a panel per metric side by side, a line per series, all against one x axis.
+struct Figure {
+  std::string stem;     // file name without extension
+  std::string title;    // above the panels
+  std::string xcolumn;  // name of x in the data file's header
+  Axis x;
+  std::string key;      // gnuplot key settings for every panel; "" = a boxed legend in each metric's own corner
+  std::vector<Metric> panels;
+  std::vector<std::pair<std::string, const Points*>> series;  // legend title, points (in legend order)
+};
+
+// Writes <out>/data/<stem>.dat and .gp (kept, so a figure can be restyled by hand) and draws <out>/<stem>.png
+// and .svg with gnuplot; returns the PNG's path. Throws std::runtime_error with gnuplot's log when it fails.
+std::string draw(const Figure& f, const std::string& out, const ReportOptions& o, bool cairo) {
+  const std::string dat = (fs::path(out) / "data" / (f.stem + ".dat")).string();
+  std::ostringstream d;
+  for (const auto& [name, pts] : f.series) {
+    d << "# " << name << "\n# " << f.xcolumn;
+    for (const auto& m : f.panels) d << " " << m.column;
+    d << "\n";
+    for (const auto& [x, cells] : *pts) {
+      d << x;
+      for (std::size_t k = 0; k < f.panels.size(); ++k) d << " " << mean_of(cells, k);
+      d << "\n";
+    }
+    d << "\n\n";
+  }
+  write_file_atomic(dat, d.str());
+  std::ostringstream body;
+  std::string title, comment;  // lines of the title joined by gnuplot's string concatenation with "\n"
+  for (std::size_t a = 0; a <= f.title.size();) {
+    const std::size_t b = std::min(f.title.find('\n', a), f.title.size());
+    title += (a ? ".\"\\n\"." : "") + gq(f.title.substr(a, b - a));
+    comment += (a ? " - " : "") + f.title.substr(a, b - a);
+    a = b + 1;
+  }
+  body << "set multiplot layout 1," << f.panels.size() << " title " << title << " font ',14'\n";
+  for (std::size_t k = 0; k < f.panels.size(); ++k) {
+    const auto& m = f.panels[k];
+    body << "set xlabel " << gq(f.x.label) << "\nset ylabel " << gq(m.label) << "\n"
+         << "set yrange " << m.yrange << "\nset xrange [*:*]" << (f.x.reverse ? " reverse" : " noreverse") << "\n"
+         << "set grid\nset key " << (f.key.empty() ? m.key + " Left reverse box opaque" : f.key) << "\n"
+         << "set offsets graph 0.03, graph 0.03, 0, 0\nplot ";
+    for (std::size_t i = 0; i < f.series.size(); ++i)
+      body << (i ? ", \\\n     " : "") << gq(dat) << " index " << i << " using 1:" << k + 2 << " with linespoints lw 2 pt "
+           << 5 + 2 * static_cast<int>(i % 4) << " ps 1.2 title " << gq(f.series[i].first);
+    body << "\n";
+  }
+  body << "unset multiplot\n";
+  const std::string png = (fs::path(out) / (f.stem + ".png")).string(), svg = (fs::path(out) / (f.stem + ".svg")).string();
+  std::ostringstream gp;
+  gp << "# " << comment << "; written by umbibatch report from " << dat << "\n";
+  gp << "set encoding utf8\n";
+  gp << "set terminal " << (cairo ? "pngcairo enhanced font 'Sans,11'" : "png") << " size " << o.width << "," << o.height << "\n";
+  gp << "set output " << gq(png) << "\n" << body.str() << "set output\n";
+  gp << "set terminal svg enhanced font 'Sans,11' size " << o.width << "," << o.height << " background rgb 'white'\n";
+  gp << "set output " << gq(svg) << "\n" << body.str() << "set output\n";
+  const std::string script = (fs::path(out) / "data" / (f.stem + ".gp")).string();
+  write_file_atomic(script, gp.str());
+  const std::string log = (fs::path(out) / "data" / (f.stem + ".log")).string();
+  if (run_shell(sh(o.gnuplot) + " " + sh(script) + " >" + sh(log) + " 2>&1") != 0)
+    throw std::runtime_error("gnuplot failed on " + script + ": " + read_file(log));
+  return png;
+}
+
+// A mean as the page shows it: 4 significant digits (the CSVs keep 10).
+std::string shown(double x) {
+  std::ostringstream v;
+  v << std::setprecision(4) << x;
+  return v.str();
+}
+
+// The numbers of a figure as a table: one row per (series, x), the panels' means as columns.
+Table figure_table(const Figure& f) {
+  Table t;
+  t.header = {"series", f.xcolumn};
+  for (const auto& m : f.panels) t.header.push_back(m.label);
+  for (const auto& [name, pts] : f.series)
+    for (const auto& [x, cells] : *pts) {
+      std::vector<std::string> row = {name, format_number(x)};
+      for (std::size_t k = 0; k < f.panels.size(); ++k) row.push_back(shown(mean_of(cells, k)));
+      t.rows.push_back(std::move(row));
+    }
+  return t;
 }
 
 }  // namespace
@@ -196,60 +306,61 @@ ReportSummary make_report(const std::string& dir, const ReportOptions& o) {
   for (const auto& ty : types) {
     auto it = data.find(ty);
     if (it == data.end() || panels.empty()) continue;
-    const std::string stem = safe_name(ty);
-    const std::string dat = (fs::path(out) / "data" / (stem + ".dat")).string();
-    std::ostringstream d;
-    std::vector<std::string> names;
-    for (const auto& se : series_order) {
-      auto js = it->second.find(se);
-      if (js == it->second.end()) continue;
-      names.push_back(se);
-      d << "# " << se << "\n# strength";
-      for (const auto& m : panels) d << " " << m.column;
-      d << "\n";
-      for (const auto& [x, rows] : js->second) {
-        d << x;
-        for (std::size_t k = 0; k < panels.size(); ++k) {
-          double sum = 0;
-          for (const auto& v : rows) sum += v[k];
-          d << " " << sum / static_cast<double>(rows.size());
-        }
-        d << "\n";
+    Figure f{.stem = safe_name(ty), .title = "attack: " + ty, .xcolumn = "strength", .x = attack_axis(ty, param_of[ty]),
+             .key = "", .panels = panels, .series = {}};
+    for (const auto& se : series_order)
+      if (auto js = it->second.find(se); js != it->second.end()) f.series.emplace_back(se, &js->second);
+    s.figures.push_back(draw(f, out, o, cairo));
+    figures.emplace_back(ty, f.stem);
+  }
+
+  // Fig 8.16: the embedding's distortion against each swept (numeric) stage parameter, one line per dataset
+  // and value of the other swept parameters. The distortion of an embedding is the same under every attack,
+  // so the unattacked (`none`) cells are used when there are any; otherwise a point is the mean over attacks.
+  std::vector<Metric> distortion;
+  for (const char* c : {"mrms_diag", "hausdorff_diag"})
+    if (t.column(c) >= 0) distortion.push_back(metric_of(c));
+  const bool has_none = std::any_of(t.rows.begin(), t.rows.end(), [&](const auto& r) {
+    return r.size() == t.header.size() && r[c_status] == "ok" && r[c_at] == "none";
+  });
+  std::vector<std::pair<Figure, std::string>> sweeps;  // figure, the parameter's meaning
+  std::map<std::string, Points> sweep_points;          // "<param>\x1f<series>" → points (owned here)
+  // Only a pipeline writing the embedding's MRMS (the watermarks) has one to plot; `distortion` measures attacks.
+  for (int p : t.column("mrms_diag") >= 0 ? swept : std::vector<int>{}) {
+    const std::string& name = t.header[p];
+    std::vector<std::string> order;
+    bool numeric = true;
+    for (const auto& r : t.rows) {
+      if (r.size() != t.header.size() || r[c_status] != "ok" || (has_none && r[c_at] != "none")) continue;
+      double x = 0;
+      std::vector<double> vals;
+      bool all = parse_double(r[p], x);
+      numeric = numeric && all;
+      for (const auto& m : distortion) {
+        double v = 0;
+        all = all && parse_double(r[t.column(m.column)], v);
+        vals.push_back(v);
       }
-      d << "\n\n";
+      if (!all) continue;
+      std::string se = r[c_ds];
+      for (int q : swept)
+        if (q != p) se += " " + t.header[q] + "=" + r[q];
+      if (std::find(order.begin(), order.end(), se) == order.end()) order.push_back(se);
+      sweep_points[name + "\x1f" + se][x].push_back(vals);
     }
-    write_file_atomic(dat, d.str());
-    const Axis ax = attack_axis(ty, param_of[ty]);
-    std::ostringstream body;
-    body << "set multiplot layout 1," << panels.size() << " title " << gq("attack: " + ty) << " font ',14'\n";
-    for (std::size_t k = 0; k < panels.size(); ++k) {
-      const auto& m = panels[k];
-      body << "set xlabel " << gq(ax.label) << "\nset ylabel " << gq(m.label) << "\n"
-           << "set yrange " << m.yrange << "\nset xrange [*:*]" << (ax.reverse ? " reverse" : " noreverse") << "\n"
-           << "set grid\nset key " << (m.column == "rms_diag" ? "top left" : "bottom left") << " Left reverse box opaque\n"
-           << "set offsets graph 0.03, graph 0.03, 0, 0\nplot ";
-      for (std::size_t i = 0; i < names.size(); ++i)
-        body << (i ? ", \\\n     " : "") << gq(dat) << " index " << i << " using 1:" << k + 2 << " with linespoints lw 2 pt "
-             << 5 + 2 * static_cast<int>(i % 4) << " ps 1.2 title " << gq(names[i]);
-      body << "\n";
-    }
-    body << "unset multiplot\n";
-    const std::string png = (fs::path(out) / (stem + ".png")).string(), svg = (fs::path(out) / (stem + ".svg")).string();
-    std::ostringstream gp;
-    gp << "# " << ty << ": " << (s.metric.empty() ? "" : s.metric + " and ") << "distortion against attack strength, one line per "
-       << "dataset; written by umbibatch report from " << dat << "\n";
-    gp << "set encoding utf8\n";
-    gp << "set terminal " << (cairo ? "pngcairo enhanced font 'Sans,11'" : "png") << " size " << o.width << "," << o.height << "\n";
-    gp << "set output " << gq(png) << "\n" << body.str() << "set output\n";
-    gp << "set terminal svg enhanced font 'Sans,11' size " << o.width << "," << o.height << " background rgb 'white'\n";
-    gp << "set output " << gq(svg) << "\n" << body.str() << "set output\n";
-    const std::string script = (fs::path(out) / "data" / (stem + ".gp")).string();
-    write_file_atomic(script, gp.str());
-    const std::string log = (fs::path(out) / "data" / (stem + ".log")).string();
-    if (run_shell(sh(o.gnuplot) + " " + sh(script) + " >" + sh(log) + " 2>&1") != 0)
-      throw std::runtime_error("gnuplot failed on " + script + ": " + read_file(log));
-    s.figures.push_back(png);
-    figures.emplace_back(ty, stem);
+    if (!numeric || order.empty()) continue;
+    const auto doc = o.parameter_docs.find(name);
+    const std::string meaning = doc == o.parameter_docs.end() ? "" : doc->second, brief = short_meaning(meaning);
+    // The whole meaning goes under the title (cut to what fits the width); the legend goes below the panels,
+    // since the lines may fall (the band) or rise (the margin) and any corner may hold them (unboxed: gnuplot
+    // 5.4 draws a box below over the x label).
+    std::string title = "embedding distortion against " + name;
+    if (!meaning.empty()) title += "\n" + (meaning.size() > 120 ? meaning.substr(0, 117) + "..." : meaning);
+    Figure f{.stem = "distortion_vs_" + safe_name(name), .title = title, .xcolumn = name,
+             .x = {brief.empty() ? name : name + " (" + brief + ")"}, .key = "below Left reverse", .panels = distortion, .series = {}};
+    for (const auto& se : order) f.series.emplace_back(se, &sweep_points[name + "\x1f" + se]);
+    s.figures.push_back(draw(f, out, o, cairo));
+    sweeps.emplace_back(std::move(f), meaning);
   }
 
   // The page.
@@ -291,9 +402,7 @@ ReportSummary make_report(const std::string& dir, const ReportOptions& o) {
         }
         double sum = 0;
         for (double v : it->second) sum += v;
-        std::ostringstream v;
-        v << sum / static_cast<double>(it->second.size());
-        row.push_back(v.str());
+        row.push_back(shown(sum / static_cast<double>(it->second.size())));
       }
       ft.rows.push_back(row);
     }
@@ -308,6 +417,15 @@ ReportSummary make_report(const std::string& dir, const ReportOptions& o) {
       << (attack_axis(ty, param_of[ty]).zero_is_none ? "strength 0 is the unattacked mesh (the <code>none</code> cell); " : "")
       << "points are means over cells sharing a strength; failed cells are left out. <a href='"
       << stem << ".svg'>SVG</a>, <a href='data/" << stem << ".dat'>data</a>, <a href='data/" << stem << ".gp'>gnuplot script</a>.</small></p>\n";
+  if (!sweeps.empty()) h << "<h2>Distortion against the swept parameters (Fig 8.16)</h2>\n";
+  for (const auto& [f, meaning] : sweeps)
+    h << "<h3>" << html_escape(f.xcolumn) << "</h3>\n<p><a href='" << f.stem << ".svg'><img src='" << f.stem << ".png' alt='"
+      << html_escape("distortion against " + f.xcolumn) << "'></a><br><small>" << html_escape(meaning.empty() ? f.xcolumn : f.xcolumn + ": " + meaning)
+      << ". The embedding's MRMS and Hausdorff distance to the original, in % of its bounding-box diagonal, one line per "
+         "dataset and value of the other swept parameters; "
+      << (has_none ? "unattacked cells" : "means over the attacks") << ", failed cells left out. <a href='" << f.stem
+      << ".svg'>SVG</a>, <a href='data/" << f.stem << ".dat'>data</a>, <a href='data/" << f.stem << ".gp'>gnuplot script</a>.</small></p>\n"
+      << html_table(figure_table(f), "distortion against " + f.xcolumn);
   h << "</body></html>\n";
   s.html = (fs::path(out) / "index.html").string();
   write_file_atomic(s.html, h.str());

@@ -114,6 +114,10 @@ std::vector<std::string> cells_header(const Experiment& x, const PipelineDecl& p
   h.insert(h.end(), p.columns.begin(), p.columns.end());
   for (const auto& s : x.swept_parameters) h.push_back(s);
   h.push_back("seconds");
+  // A pipeline column named like a lead column (e.g. the attack's `strength`) would be read back as the other.
+  for (std::size_t i = 0; i < h.size(); ++i)
+    if (std::find(h.begin() + static_cast<std::ptrdiff_t>(i) + 1, h.end(), h[i]) != h.end())
+      throw std::logic_error("pipeline " + p.name + ": column '" + h[i] + "' twice in cells.csv");
   return h;
 }
 

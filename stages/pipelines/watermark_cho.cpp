@@ -67,14 +67,14 @@ engine::PipelineDecl watermark_cho_pipeline() {
                        return cho::detect(in.get<attacks::AttackResult>("attack").mesh, e.key, e.options);
                      })});
   p.result_inputs = {"load", "embed", "attack", "detect"};
-  p.columns = {"ber", "recovered", "strength", "mrms_diag", "hausdorff_diag", "max_displacement_diag", "vertices_in", "vertices_out"};
+  p.columns = {"ber", "recovered", "cho_strength", "mrms_diag", "hausdorff_diag", "max_displacement_diag", "vertices_in", "vertices_out"};
   p.row = [](const NodeContext&, const NodeInputs& in) {
     const auto& e = in.get<ChoEmbedded>("embed");
     const double ber = cho::bit_error_rate(in.get<cho::ChoDetection>("detect").bits, e.payload);
     using engine::format_number;
     std::map<std::string, std::string> row{{"ber", format_number(ber)},
                                            {"recovered", ber == 0.0 ? "1" : "0"},
-                                           {"strength", format_number(e.calibration.strength)}};
+                                           {"cho_strength", format_number(e.calibration.strength)}};
     add_distortion_cells(row, in, e.calibration.mrms_percent, e.hausdorff_percent, e.max_displacement_percent);
     return row;
   };

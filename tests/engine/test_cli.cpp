@@ -156,3 +156,31 @@ TEST(Cli, InfoAndAttackOnOneFile) {
   EXPECT_EQ(run({"attack", good, moved, "--type", "noise"}, &out), 2) << "noise needs --strength: " << out;
   EXPECT_EQ(run({"attack", good, moved, "--type", "melt", "--strength", "1"}, &out), 2) << out;
 }
+
+// `run A.yaml B.yaml` (the nightly's suite): every config is read before anything runs, each experiment writes
+// its own folder (with --output: DIR/<last part of its output>), and `regress` compares such suites by member.
+TEST(Cli, SuiteRunsEveryConfigIntoItsOwnFolder) {
+  auto config = [](const std::string& name, const std::string& extra = "") {
+    return write(name + ".yaml", "name: " + name + "\npipeline: distortion\noutput: " + (kTmp / "suite" / name).string() +
+                                     "\ndatasets: [{name: s, synthetic: {shape: sphere, vertices: 500}}]\n"
+                                     "attacks: [{type: none}, {type: noise, strength: 0.1}]\nparameters: {metrics.samples: 2000}\n" + extra);
+  };
+  const auto one = config("one"), two = config("two"), bad = config("bad", "bogus: 1\n");
+  std::string out;
+  EXPECT_EQ(run({"run", one, bad, "--no-progress"}, &out), 2) << out;
+  EXPECT_NE(out.find("bad.yaml:7:1"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(kTmp / "suite" / "one" / "cells.csv")) << "a config error anywhere stops the suite before it runs";
+  EXPECT_EQ(run({"run", one, one, "--no-progress"}, &out), 2) << out;  // two experiments, one folder
+  EXPECT_NE(out.find("as " + one + " does"), std::string::npos) << out;
+  EXPECT_EQ(run({"run", one, two, "--cell", "0", "--no-progress"}, &out), 2) << out;
+  const std::string d = (kTmp / "suite_out").string();
+  ASSERT_EQ(run({"run", one, two, "--output", d, "--no-progress"}, &out), 0) << out;
+  EXPECT_EQ(rows_in(d + "/one/cells.csv"), 2u);
+  EXPECT_EQ(rows_in(d + "/two/cells.csv"), 2u);
+  EXPECT_TRUE(fs::exists(d + "/two/run.yaml"));
+  ASSERT_EQ(run({"run", one, two, "--no-progress"}, &out), 0) << out;  // the configs' own outputs
+  EXPECT_EQ(run({"regress", "--baseline", d, "--current", (kTmp / "suite").string()}, &out), 0) << out;
+  EXPECT_NE(out.find("4 matched"), std::string::npos) << out;
+  fs::remove_all(kTmp / "suite" / "two");
+  EXPECT_EQ(run({"regress", "--baseline", d, "--current", (kTmp / "suite").string()}, &out), 1) << out;
+}

@@ -360,6 +360,118 @@ TEST(Report, DrawsOneFigurePerSweptAttackAndAPage) {
   EXPECT_NE(log.str().find("gnuplot"), std::string::npos);
 }
 
+// A watermark-like result folder with two swept stage parameters (configs/fig8_16.yaml's shape): per dataset,
+// first ∈ {20, 50} × strength ∈ {0.1, 0.3}, an unattacked and a noise cell each. The noise cells carry other
+// distortion values, so a figure drawn from them (rather than from the embeddings' `none` cells) shows.
+std::string sweep_folder(const std::string& name) {
+  std::string csv = "cell,cell_id,dataset,attack,param,strength,seed,status,error,ber,mrms_diag,hausdorff_diag,watermark.first,"
+                    "watermark.strength,watermark.key,seconds\n";
+  int cell = 0;
+  for (const char* ds : {"A", "B"})
+    for (int first : {20, 50})
+      for (double strength : {0.1, 0.3})
+        for (const char* attack : {"none", "noise"}) {
+          const bool none = std::string(attack) == "none";
+          // mrms = strength / first * 10 (+1 on B), hausdorff = 10 * mrms: distinct, exact in decimal.
+          const double mrms = strength * 10 / first + (std::string(ds) == "B" ? 1 : 0);
+          std::ostringstream row;
+          row << cell << "," << std::hex << 0xc0 + cell << std::dec << "," << ds << "," << attack << "," << (none ? "" : "strength")
+              << "," << (none ? "" : "0.1") << ",1,ok,,0.25," << (none ? mrms : 99.0) << "," << (none ? 10 * mrms : 99.0) << ","
+              << first << "," << strength << "," << (std::string(ds) == "A" ? "k1" : "k2") << ",0.5\n";
+          csv += row.str();
+          ++cell;
+        }
+  const auto d = dir(name);
+  write(fs::path(d) / "cells.csv", csv);
+  return d;
+}
+
+TEST(Report, DrawsDistortionAgainstEachSweptParameter) {
+  const auto a = sweep_folder("sweep");
+  engine::ReportOptions o;
+  o.parameter_docs["watermark.first"] = "first watermarked eigenvector (the lowest carry the shape; Fig 8.16's 'force')";
+  engine::ReportSummary s;
+  try {
+    s = engine::make_report(a, o);
+  } catch (const engine::GnuplotMissing& e) {
+    GTEST_SKIP() << "gnuplot is not installed: " << e.what();
+  }
+  // noise (ber, one strength) + one figure per numeric swept parameter; watermark.key (text) has none.
+  ASSERT_EQ(s.figures.size(), 3u);
+  for (const char* stem : {"distortion_vs_watermark_first", "distortion_vs_watermark_strength"}) {
+    const std::string png = engine::read_file(a + "/report/" + stem + ".png");
+    ASSERT_GT(png.size(), 1000u) << stem;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << stem;
+    EXPECT_NE(engine::read_file(a + "/report/" + stem + ".svg").find("<svg"), std::string::npos) << stem;
+  }
+  EXPECT_FALSE(fs::exists(a + "/report/distortion_vs_watermark_key.png"));
+  // The data: one block per dataset × value of the other swept parameters (the text column `key` is one of
+  // them), x ascending, MRMS and Hausdorff of the unattacked cells only.
+  const std::string first = engine::read_file(a + "/report/data/distortion_vs_watermark_first.dat");
+  EXPECT_NE(first.find("# A watermark.strength=0.1 watermark.key=k1\n# watermark.first mrms_diag hausdorff_diag\n20 0.05 0.5\n"
+                       "50 0.02 0.2\n"),
+            std::string::npos)
+      << first;
+  EXPECT_NE(first.find("# B watermark.strength=0.3 watermark.key=k2\n# watermark.first mrms_diag hausdorff_diag\n20 1.15 11.5\n"
+                       "50 1.06 10.6\n"),
+            std::string::npos)
+      << first;
+  EXPECT_EQ(first.find("99"), std::string::npos) << "noise cells are not the embedding's distortion\n" << first;
+  const std::string strength = engine::read_file(a + "/report/data/distortion_vs_watermark_strength.dat");
+  EXPECT_NE(strength.find("# B watermark.first=50 watermark.key=k2\n# watermark.strength mrms_diag hausdorff_diag\n0.1 1.02 10.2\n"
+                          "0.3 1.06 10.6\n"),
+            std::string::npos)
+      << strength;
+  // Axis and title: the parameter's meaning (cut to its first clause on the axis), the distance's unit.
+  const std::string gp = engine::read_file(a + "/report/data/distortion_vs_watermark_first.gp");
+  EXPECT_NE(gp.find("set xlabel 'watermark.first (first watermarked eigenvector)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set ylabel 'MRMS distance (% of bbox diagonal)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set ylabel 'Hausdorff distance (% of bbox diagonal)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("title 'A watermark.strength=0.1 watermark.key=k1'"), std::string::npos) << gp;
+  // The page shows both figures and their numbers.
+  const std::string html = engine::read_file(s.html);
+  EXPECT_NE(html.find("<img src='distortion_vs_watermark_first.png'"), std::string::npos);
+  EXPECT_NE(html.find("<img src='distortion_vs_watermark_strength.png'"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>B watermark.first=50 watermark.key=k2</td><td>0.3</td><td>1.06</td><td>10.6</td></tr>"),
+            std::string::npos)
+      << html;
+  // A features-like folder (no mrms_diag) gets no distortion figure.
+  const auto f = folder("rep_plain", kRows, kTable);
+  for (const auto& fig : engine::make_report(f).figures) EXPECT_EQ(fig.find("distortion_vs_"), std::string::npos) << fig;
+}
+
+// A suite folder (`run` with several configs): members compared by name.
+TEST(Regress, SuiteComparesEveryMemberByName) {
+  const auto base = dir("suite_base"), same = dir("suite_same"), worse = dir("suite_worse"), gone = dir("suite_gone");
+  for (const auto& d : {base, same, worse, gone}) write(fs::path(d) / "features" / "cells.csv", std::string(kHeader) + kRows);
+  for (const auto& d : {base, same, worse}) write(fs::path(d) / "features" / "fig8_14.csv", kTable);
+  write(fs::path(gone) / "features" / "fig8_14.csv", kTable);
+  const std::string wm = "cell,cell_id,dataset,attack,param,strength,seed,status,error,ber,seconds\n0,e0,Bunny,none,,,1,ok,,0.375,1\n";
+  for (const auto& d : {base, same}) write(fs::path(d) / "watermark" / "cells.csv", wm);
+  write(fs::path(worse) / "watermark" / "cells.csv", replace(wm, "0.375", "0.40625"));  // two bits of 64 more
+  std::string out;
+  EXPECT_EQ(regress(base, same, {}, &out), 0) << out;
+  EXPECT_NE(out.find("9 cells"), std::string::npos) << out;  // 8 + 1
+  EXPECT_EQ(regress(base, worse, {}, &out), 1) << out;
+  EXPECT_NE(out.find("watermark/cell 0 (Bunny / none"), std::string::npos) << out;
+  EXPECT_EQ(regress(base, gone, {}, &out), 1) << out;  // the watermark folder is missing
+  EXPECT_NE(out.find("watermark/  result folder: present -> missing"), std::string::npos) << out;
+  // BER moves by whole bits of the payload: an absolute tolerance of 0.02 lets one (1/64) through, not two.
+  engine::RegressOptions bits;
+  bits.column_absolute["ber"] = 0.02;
+  EXPECT_EQ(regress(base, worse, bits), 1);
+  write(fs::path(worse) / "watermark" / "cells.csv", replace(wm, "0.375", "0.390625"));
+  EXPECT_EQ(regress(base, worse, bits), 0);
+  EXPECT_EQ(regress(base, worse), 1);
+}
+
+TEST(Cells, HeaderRefusesAColumnTwice) {
+  Fake f;
+  EXPECT_NO_THROW(engine::cells_header(f.x, f.p));
+  f.p.columns.push_back("strength");  // the attack's sweep value is a lead column already
+  EXPECT_THROW(engine::cells_header(f.x, f.p), std::logic_error);
+}
+
 TEST(Slurm, ScriptsShardTheGridAndMergeAfterIt) {
   const Fake f;
   const auto d = dir("slurm");

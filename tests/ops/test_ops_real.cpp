@@ -199,3 +199,38 @@ TEST_F(RealOps, SlurmJobArrayMergesToTheSingleRun) {
   EXPECT_TRUE(fs::exists(out + "/shards/shard-0/cells.csv"));
   EXPECT_TRUE(fs::exists(out + "/shards/shard-1/cells.csv"));
 }
+
+// The watermark part of the nightly (configs/nightly_watermark.yaml) in small: embed → attack → blind detect
+// on the shared collection's 3485-vertex bunny, 2 cells, one embedding round (~3 s a run). A re-run at 1
+// thread regresses against the 2-thread run with exit 0; a larger margin (watermark.strength 0.3 → 0.6)
+// moves the vertices further, so the embedding's distortion (mrms_diag, lower is better) is worse: exit 1.
+TEST(RealOpsWatermark, RegressAgainstItselfPassesAndAgainstAMoreVisibleMarkFails) {
+  const fs::path data = UMBI_TEST_SHARED_DATA;
+  if (!fs::exists(data / "bunny-libigl.off")) GTEST_SKIP() << "needs the shared collection (bunny-libigl.off) in " << data;
+  const fs::path tmp = kTmp / "watermark";
+  fs::create_directories(tmp);
+  const std::string config = (tmp / "tiny_watermark.yaml").string();
+  std::ofstream(config) << "name: tiny_watermark\nseed: 3\npipeline: watermark\ndatasets: [{name: bunny, path: bunny-libigl.off}]\n"
+                           "attacks: [{type: none}, {type: noise, strength: 0.1}]\n"
+                           "parameters: {watermark.key: tiny, watermark.rounds: 1}\n";
+  auto run_into = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"--data-root", data.string(), "run", config, "--output", (tmp / name).string(), "--no-progress"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::string out;
+    EXPECT_EQ(run(UMBI_BINARY, args, &out), 0) << out;
+    return (tmp / name).string();
+  };
+  const std::string base = run_into("base", {"--threads", "2"}), same = run_into("same", {"--threads", "1"});
+  const std::string weak = run_into("weak", {"--set", "watermark.strength=0.6"});
+  std::string out;
+  EXPECT_EQ(run(UMBI_BINARY, {"regress", "--baseline", base, "--current", same}, &out), 0) << out;
+  EXPECT_NE(out.find("2 matched"), std::string::npos) << out;
+  // Whatever the blind BER does (it is near 0.5 today), the distortion is worse: the report names it.
+  EXPECT_EQ(run(UMBI_BINARY, {"regress", "--baseline", base, "--current", weak, "--absolute-column", "ber=0.02"}, &out), 1) << out;
+  EXPECT_NE(out.find("mrms_diag"), std::string::npos) << out;
+  const auto r = engine::compare_results(base, weak, {});
+  bool mrms_worse = false;
+  for (const auto& f : r.worse) mrms_worse |= f.column == "mrms_diag";
+  EXPECT_TRUE(mrms_worse);
+  fs::remove_all(kTmp);  // with run()'s log; the features fixture has removed its own runs already
+}
