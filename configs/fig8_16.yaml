@@ -1,7 +1,7 @@
 # Fig 8.16: distortion of the watermark against its "force" (the first watermarked eigenvector; the chapter
-# shows 20, 50 and 90 on 200 components, the last one invisible) and its margin, without attack.
+# shows 20, 50 and 90 on 200 components, the last one invisible) and the fineness of its cells (watermark.cells), without attack.
 #   ./umbi run configs/fig8_16.yaml  →  results/fig8_16/cells.csv: mrms_diag, hausdorff_diag,
-#   max_displacement_diag and the blind BER per (first, strength) (about 1.5 min on 2 cores).
+#   max_displacement_diag and the blind BER per (first, cells).
 name: fig8_16
 seed: 816
 output: results/fig8_16
@@ -12,5 +12,5 @@ attacks:
   - {type: none}
 parameters:
   watermark.key: fig8.16
-  watermark.first: [20, 50, 90, 150]
-  watermark.strength: [0.1, 0.3]
+  watermark.first: [10, 20, 50, 90]
+  watermark.cells: [8, 32]

@@ -1,4 +1,7 @@
-# The whole blind scheme on real meshes: embed and blind detect from scratch, seconds, peak memory, BER, and
-# where the mark is lost (own lattice / same parameterization / same seeds / blind).
+# The whole blind scheme on real meshes: embed and blind detect from scratch, seconds, peak memory, BER.
 umbi_add_bench(bench_watermark SOURCES bench_watermark.cpp LIBS umbi_watermark umbi_mesh TBB::tbb)
 target_include_directories(bench_watermark PRIVATE ${CMAKE_SOURCE_DIR})
+# Synchronisation under a small change of the surface (the mark, or noise): seed motion, patches found again,
+# and the relative change of each band's height coefficients.
+umbi_add_bench(study_sync SOURCES study_sync.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
+target_include_directories(study_sync PRIVATE ${CMAKE_SOURCE_DIR})

@@ -1,10 +1,8 @@
 // bench_watermark [MESH ...]: for each mesh (default: bunny00 and horse), the blind scheme end to end with
 // the default options — embed (umbilics, partition, remesh, height triplets, transfer, re-embedding rounds),
-// then the blind detector from scratch — with wall seconds and peak resident memory of each, and the BER at
-// each point where the mark can be lost:
-//   lattice     the marked lattices themselves (the spectral step),
-//   same seeds  the marked mesh re-partitioned from the embedder's own seeds (transfer + re-sampling),
-//   blind       the detector from scratch (its own umbilics: re-synchronisation).
+// then the blind detector from scratch — with wall seconds and peak resident memory of each, the distortion,
+// the blind BER before each re-embedding round and the detector's final BER. Where the mark is lost (own
+// lattice, transfer, re-partition, seeds) is study_sync's business.
 // The basis is computed once per level (spectral::basis_for_level); the first embed pays for it, reported apart.
 #include "bench/proc_stats.hpp"
 #include "mesh/io.hpp"

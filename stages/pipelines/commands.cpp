@@ -192,7 +192,7 @@ struct WatermarkCmd {
 };
 
 engine::ParamSet watermark_cmd_params(const WatermarkCmd& c) {
-  auto specs = umbilic_params();
+  auto specs = umbilic_params(watermark::WatermarkOptions{}.features);  // the seeds' defaults, as in the pipeline
   for (auto& s : watermark_params()) specs.push_back(std::move(s));
   auto sets = c.sets;
   sets.push_back("watermark.key=" + c.key);

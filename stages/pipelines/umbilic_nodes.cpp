@@ -9,8 +9,7 @@ using engine::NodeContext;
 using engine::NodeInputs;
 using engine::ParamSpec;
 
-std::vector<ParamSpec> umbilic_params() {
-  const umbilics::UmbilicsOptions d;
+std::vector<ParamSpec> umbilic_params(const umbilics::UmbilicsOptions& d) {
   return {
       {"curvature.scales", Kind::number_list, curvature::CurvatureOptions::default_scales(),
        "radii of the normal-cycle ball, % of the bounding-box diagonal (default: t*2^i*0.01, i=1..5, t=1,10,100)", 1e-6, 100.0, {}},

@@ -13,8 +13,9 @@
 
 namespace umbi::app {
 
-// The parameters of the chain (curvature.scales, filter.steps, filter.nu, umbilics.*), with defaults.
-std::vector<engine::ParamSpec> umbilic_params();
+// The parameters of the chain (curvature.scales, filter.steps, filter.nu, umbilics.*), with the defaults of
+// `d` (the watermark's seeds use other defaults than Fig 8.14's feature points).
+std::vector<engine::ParamSpec> umbilic_params(const umbilics::UmbilicsOptions& d = {});
 // The stage options from a parameter set holding umbilic_params() (each reads only its own group).
 umbilics::UmbilicsOptions umbilic_options(const engine::ParamSet& p);
 curvature::FilterOptions filter_options(const engine::ParamSet& p);  // filter.*

@@ -57,7 +57,7 @@ engine::PipelineDecl watermark_pipeline() {
   engine::PipelineDecl p;
   p.name = "watermark";
   p.doc = "Fig 8.15: blind spectral watermark per umbilic patch, bit error rate after each attack";
-  p.parameters = umbilic_params();
+  p.parameters = umbilic_params(watermark::WatermarkOptions{}.features);
   for (auto& s : watermark_params()) p.parameters.push_back(std::move(s));
   p.parameters.push_back(ber_threshold_param());
   const std::vector<std::string> scheme_params = {"watermark.", "partition."};
@@ -78,9 +78,22 @@ engine::PipelineDecl watermark_pipeline() {
                      }),
                      .cost = 60.0});
   auto marked = [](const NodeInputs& in) -> const Mesh& { return in.get<Embedded>("embed").e.mesh; };
-  auto attacked = [](const NodeInputs& in) -> const Mesh& { return in.get<attacks::AttackResult>("attack").mesh; };
   p.nodes.push_back(attack_node("embed", marked));
-  for (auto& n : umbilic_nodes("att_", "attack", engine::kAttack, attacked)) p.nodes.push_back(std::move(n));
+  // The detector's seeds come from the smoothed copy of the attacked mesh (WatermarkOptions::sync_smoothing),
+  // exactly as watermark::detect finds them; same connectivity, so they refer to the attacked mesh's faces.
+  p.nodes.push_back({.name = "att_smooth",
+                     .inputs = {"attack"},
+                     .scope = engine::kAttack,
+                     .params = {"watermark.sync_smoothing"},
+                     .run = engine::typed([](const NodeContext& c, const NodeInputs& in) {
+                       auto so = watermark::WatermarkOptions{}.sync_smoothing;  // λ, μ: the scheme's
+                       so.iterations = static_cast<int>(c.params.integer("watermark.sync_smoothing"));
+                       const Mesh& m = in.get<attacks::AttackResult>("attack").mesh;
+                       return so.iterations > 0 ? attacks::smoothing(m, so).mesh : m;
+                     }),
+                     .cost = 0.5});
+  auto smoothed = [](const NodeInputs& in) -> const Mesh& { return in.get<Mesh>("att_smooth"); };
+  for (auto& n : umbilic_nodes("att_", "att_smooth", engine::kAttack, smoothed)) p.nodes.push_back(std::move(n));
   p.nodes.push_back({.name = "detect",
                      .inputs = {"embed", "attack", "att_prep", "att_select"},
                      .scope = engine::kNone,

@@ -1,5 +1,7 @@
 #include "pipelines/watermark_params.hpp"
 
+#include <stdexcept>
+
 namespace umbi::app {
 
 using engine::Kind;
@@ -16,8 +18,17 @@ std::vector<ParamSpec> watermark_params() {
        "first watermarked eigenvector (the lowest carry the shape; Fig 8.16's 'force')", 1.0, 100000.0, {}},
       {"watermark.components", Kind::integer, static_cast<long long>(d.mark.components),
        "eigenvectors used from watermark.first on (components/3 height triplets)", 3.0, 100000.0, {}},
+      {"watermark.cells", Kind::integer, static_cast<long long>(d.mark.cells),
+       "cells of the median's relative position in [Cmin, Cmax] (bit = cell parity; 4 = Cayre et al., 2 = median vs mean)", 2.0, 4096.0, {}},
       {"watermark.strength", Kind::number, d.mark.strength,
-       "margin: the median coefficient is moved to m +- strength*h (h = half the triplet's range)", 1e-6, 1.0, {}},
+       "margin: the median is moved at least strength half-cells inside its cell (1 = the cell's centre)", 1e-6, 1.0, {}},
+      {"watermark.corner_guard", Kind::number, d.mark.corner_guard,
+       "no mark within this barycentric distance of a patch corner (a seed), full from twice it", 0.0, 0.333, {}},
+      {"watermark.edge_guard", Kind::number, d.mark.edge_guard, "the mark fades to 0 on the patch sides over this barycentric width", 0.0, 0.333, {}},
+      {"watermark.transfer", Kind::string, std::string(d.transfer == watermark::Transfer::kLeastSquares ? "least_squares" : "interpolate"),
+       "marked lattices to the original vertices: least_squares or interpolate", {}, {}, {"least_squares", "interpolate"}},
+      {"watermark.sync_smoothing", Kind::integer, static_cast<long long>(d.sync_smoothing.iterations),
+       "Taubin iterations of the copy the seeds and partition are computed on (0: the mesh itself)", 0.0, 10000.0, {}},
       {"watermark.iterations", Kind::integer, static_cast<long long>(d.mark.iterations),
        "correction rounds of the normal-only displacement per patch", 1.0, 1000.0, {}},
       {"watermark.rounds", Kind::integer, static_cast<long long>(d.rounds), "embed -> blind detect -> re-embed rounds", 1.0, 20.0, {}},
@@ -38,7 +49,13 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.level = static_cast<int>(p.integer("watermark.level"));
   o.mark.first = static_cast<int>(p.integer("watermark.first"));
   o.mark.components = static_cast<int>(p.integer("watermark.components"));
+  o.mark.cells = static_cast<int>(p.integer("watermark.cells"));
+  if (o.mark.cells % 2 != 0) throw std::invalid_argument("watermark.cells must be even");
   o.mark.strength = p.number("watermark.strength");
+  o.mark.corner_guard = p.number("watermark.corner_guard");
+  o.mark.edge_guard = p.number("watermark.edge_guard");
+  o.transfer = p.string("watermark.transfer") == "interpolate" ? watermark::Transfer::kInterpolate : watermark::Transfer::kLeastSquares;
+  o.sync_smoothing.iterations = static_cast<int>(p.integer("watermark.sync_smoothing"));
   o.mark.iterations = static_cast<int>(p.integer("watermark.iterations"));
   o.rounds = static_cast<int>(p.integer("watermark.rounds"));
   o.laplacian = p.string("watermark.laplacian") == "normalized" ? spectral::Laplacian::kNormalized : spectral::Laplacian::kCombinatorial;

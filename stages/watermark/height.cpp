@@ -1,5 +1,7 @@
 #include "watermark/height.hpp"
 
+#include "remesh/remesh.hpp"
+
 #include <algorithm>
 #include <array>
 #include <stdexcept>
@@ -28,18 +30,63 @@ void check(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::
 
 struct Triplet {
   std::array<int, 3> order;  // rows of C sorted by value: min, inter, max
-  double m = 0, h = 0;
+  double lo = 0, range = 0;  // Cmin and Cmax − Cmin
 };
 Triplet sort_triplet(const Eigen::VectorXd& C, int row) {
   Triplet t;
   t.order = {row, row + 1, row + 2};
   std::sort(t.order.begin(), t.order.end(), [&](int a, int b) { return C[a] < C[b] || (C[a] == C[b] && a < b); });
-  t.m = 0.5 * (C[t.order[0]] + C[t.order[2]]);
-  t.h = 0.5 * (C[t.order[2]] - C[t.order[0]]);
+  t.lo = C[t.order[0]];
+  t.range = C[t.order[2]] - C[t.order[0]];
   return t;
 }
 
 }  // namespace
+
+std::vector<double> guard_window(int level, double corner_guard, double edge_guard) {
+  if (!(corner_guard >= 0 && corner_guard < 1.0 / 3)) throw std::invalid_argument("guard_window: corner_guard must be in [0, 1/3)");
+  if (!(edge_guard >= 0 && edge_guard < 1.0 / 3)) throw std::invalid_argument("guard_window: edge_guard must be in [0, 1/3)");
+  const Mesh lattice = remesh::regular_triangle(level);
+  auto smooth = [](double s) {  // smoothstep: no kink where a guard ends
+    s = std::clamp(s, 0.0, 1.0);
+    return s * s * (3 - 2 * s);
+  };
+  std::vector<double> w(lattice.nv(), 1.0);
+  for (std::size_t v = 0; v < lattice.nv(); ++v) {
+    const double a = lattice.V[v].x(), b = lattice.V[v].y(), c = 1 - a - b;
+    if (corner_guard > 0) w[v] *= smooth((1 - std::max({a, b, c}) - corner_guard) / corner_guard);
+    if (edge_guard > 0) w[v] *= smooth(std::min({a, b, c}) / edge_guard);
+  }
+  return w;
+}
+
+// The median's cell coordinate x = cells·t (t its relative position in [Cmin, Cmax]): bit ⌊x⌋ mod 2, and a
+// soft value in [−1, 1] — the signed distance to the nearest cell border in half cells (+ for bit 1).
+CellReading read_cell(double x, int cells) {
+  x = std::clamp(x, 0.0, static_cast<double>(cells) - 1e-12);
+  const double k = std::floor(x), f = x - k;
+  CellReading r;
+  r.bit = static_cast<long>(k) % 2 == 1;
+  const double conf = 1 - std::abs(2 * f - 1);  // 0 on a border, 1 at the centre
+  r.soft = r.bit ? conf : -conf;
+  return r;
+}
+
+// Nearest cell coordinate to x with the wanted bit and at least `margin` half cells inside its cell.
+double target_cell(double x, bool bit, int cells, double margin) {
+  const double half = 0.5 * margin;  // in cells
+  double best = x, dist = 1e300;
+  for (int k = 0; k < cells; ++k) {
+    if ((k % 2 == 1) != bit) continue;
+    const double lo = k + half, hi = k + 1 - half;
+    const double y = std::clamp(x, lo, hi);
+    if (std::abs(y - x) < dist) {
+      dist = std::abs(y - x);
+      best = y;
+    }
+  }
+  return best;
+}
 
 int height_triplets(const HeightOptions& o) { return o.components / 3; }
 
@@ -68,8 +115,9 @@ int canonical_rotation(const spectral::SpectralBasis& b, const Mesh& patch, int 
 }
 
 spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout,
-                                      const HeightOptions&) {
+                                      const HeightOptions& o) {
   check(b, patch, layout, "read_heights");
+  if (o.cells < 2 || o.cells % 2 != 0) throw std::invalid_argument("read_heights: cells must be even and >= 2");
   const auto perm = spectral::rotate_lattice(b.level, canonical_rotation(b, patch, layout.first));
   const int T = static_cast<int>(layout.bit_of.size());
   const Eigen::VectorXd C = b.analysis.middleRows(layout.first, 3 * T) * heights(patch.V, perm, spectral::patch_frame(patch, 0));
@@ -78,9 +126,9 @@ spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Me
   r.soft.resize(T);
   for (int j = 0; j < T; ++j) {
     const Triplet t = sort_triplet(C, 3 * j);
-    const double c = C[t.order[1]];
-    r.bits[j] = c > t.m;
-    r.soft[j] = t.h > 0 ? (c - t.m) / t.h : 0.0;
+    const CellReading c = read_cell(t.range > 0 ? o.cells * (C[t.order[1]] - t.lo) / t.range : 0.0, o.cells);
+    r.bits[j] = c.bit;
+    r.soft[j] = c.soft;
   }
   return r;
 }
@@ -89,6 +137,7 @@ std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& pa
                                 const spectral::BitLayout& layout, const HeightOptions& o) {
   check(b, patch, layout, "embed_heights");
   if (!(o.strength > 0 && o.strength <= 1)) throw std::invalid_argument("embed_heights: strength must be in (0, 1]");
+  if (o.cells < 2 || o.cells % 2 != 0) throw std::invalid_argument("embed_heights: cells must be even and >= 2");
   if (o.iterations < 1) throw std::invalid_argument("embed_heights: iterations must be >= 1");
   const int T = static_cast<int>(layout.bit_of.size());
   const int nv = static_cast<int>(patch.nv());
@@ -96,28 +145,42 @@ std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& pa
   // rotation) is not written, and the motion stays along the surface's own normals.
   const auto perm = spectral::rotate_lattice(b.level, canonical_rotation(b, patch, layout.first));
   const auto normals = vertex_normals(patch);
-  const auto rows = b.analysis.middleRows(layout.first, 3 * T);
-  const auto cols = b.eigenvectors.middleCols(layout.first, 3 * T);
+  // Every coefficient below the band's end is held: the band's medians move to their targets, its extremes
+  // and the low band (the shape, and the rotation's pairs) stay. With a guard window the displacement is
+  // W·Φ·α, and α solves (A W Φ) α = ΔC over those rows (A the analysis rows, Φ the eigenvectors): the exact
+  // change of the read coefficients, which plain W·Φ·ΔC would blur across the band (and into the low band).
+  const int end = layout.first + 3 * T;
+  const auto rows = b.analysis.topRows(end);
+  const auto cols = b.eigenvectors.leftCols(end);
+  // The window is symmetric under the lattice rotations, so it applies in rotated order as well.
+  const std::vector<double> window = guard_window(b.level, o.corner_guard, o.edge_guard);
+  const Eigen::Map<const Eigen::VectorXd> Wv(window.data(), static_cast<Eigen::Index>(window.size()));
+  const Eigen::MatrixXd WPhi = Wv.asDiagonal() * cols;
+  // Functions of the band that live mostly in the guarded zone cannot be written without large motion there
+  // (A W Φ has eigenvalues near 0): a small ridge leaves them to the next iteration instead of exploding.
+  constexpr double kRidge = 1e-2;
+  const Eigen::PartialPivLU<Eigen::MatrixXd> solve(rows * WPhi + kRidge * Eigen::MatrixXd::Identity(end, end));
   std::vector<Vec3> cur = patch.V;
   for (int it = 0; it < o.iterations; ++it) {
     // Re-read what `read_heights` will see: the frame of the current points.
     const auto f = spectral::patch_frame(Mesh{cur, patch.F}, 0);
-    const Eigen::VectorXd C = rows * heights(cur, perm, f);
-    Eigen::VectorXd dC = Eigen::VectorXd::Zero(3 * T);
+    const Eigen::VectorXd C = b.analysis.middleRows(layout.first, 3 * T) * heights(cur, perm, f);
+    Eigen::VectorXd dC = Eigen::VectorXd::Zero(end);
     bool any = false;
     for (int j = 0; j < T; ++j) {
       const Triplet t = sort_triplet(C, 3 * j);
+      if (!(t.range > 0)) continue;
       const bool bit = payload.at(static_cast<std::size_t>(layout.bit_of[j])) != 0;
-      const double target = bit ? t.m + o.strength * t.h : t.m - o.strength * t.h;
-      const double c = C[t.order[1]];
-      // Only a median short of its side's margin moves; Cmin and Cmax stay (Cayre et al.).
-      if (bit ? c < target : c > target) {
-        dC[t.order[1]] = target - c;
+      const double x = o.cells * (C[t.order[1]] - t.lo) / t.range;
+      // Only a median short of its cell's margin moves; Cmin and Cmax stay (Cayre et al.).
+      const double y = target_cell(x, bit, o.cells, o.strength);
+      if (y != x) {
+        dC[layout.first + t.order[1]] = (y - x) * t.range / o.cells;
         any = true;
       }
     }
     if (!any) break;
-    const Eigen::VectorXd dh = cols * dC;  // rotated lattice order
+    const Eigen::VectorXd dh = WPhi * solve.solve(dC);  // rotated lattice order, window applied
     const Vec3 z = f.axes.row(2).transpose();
     for (int v = 0; v < nv; ++v) {
       const int p = perm[v];

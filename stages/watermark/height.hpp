@@ -8,7 +8,14 @@
 // re-samples the surface, so a change of an in-plane coefficient is lost; realising it through normal motion
 // needs displacements many times the mark's size (measured on bunny00: MRMS 0.68 % of the diagonal, BER 0.58
 // after re-detection). Here a triplet is the height's coefficients on three consecutive eigenvectors
-// (R_i, R_{i+1}, R_{i+2}); "sort, and move the median to one side of the mean of the two others" is unchanged.
+// (R_i, R_{i+1}, R_{i+2}), sorted; the bit is the parity of the cell holding the median's relative position
+// (HeightOptions::cells: 2 cells = the chapter's "median inferior or superior to the mean of the two others",
+// 4 = Cayre et al.'s half-then-midpoint rule of the issue, 32 by default — the same invariances at an eighth of
+// Cayre's cost, which the low band needs: there the triplets' range is the shape's, far above the noise).
+//
+// Guard window and exact band writing. The mark vanishes near the corners (the seeds, which must not move) and
+// on the sides (where neighbouring patches meet); the windowed displacement that changes exactly the band's
+// medians — and nothing else below the band's end — is solved for (embed_heights), not just windowed.
 //
 // Lattice rotation. Which seed is corner 0 depends on seed indices, which an attack can permute. The height
 // field's coefficients on the degenerate eigenvector pairs of the lattice (its 3-fold symmetry) turn by ±120°
@@ -22,13 +29,47 @@
 namespace umbi::watermark {
 
 struct HeightOptions {
-  // First watermarked eigenvector (Fig. 8.16's "force": 20, 50, 90 — the higher, the less visible). 150 by
-  // default: at 20 the mark costs MRMS 1.1 % of the diagonal on bunny00 and horse, at 150 about 0.04 %.
-  int first = 150;
-  int components = 200;   // eigenvectors used from `first` on: ⌊components/3⌋ triplets
-  double strength = 0.3;  // margin: the median moves to m ± strength·h, h = half the triplet's range, (0, 1]
-  int iterations = 4;     // correction rounds (re-read, re-target) of the normal-only displacement, ≥ 1
+  // First watermarked eigenvector (Fig. 8.16's "force": 20, 50, 90 — the higher, the less visible). The
+  // band is low by default (10–106: 32 triplets, each 16-bit payload bit twice): what the transfer to the original vertices reproduces and the
+  // detector's re-synchronisation shifts least (bench/watermark/study_sync; README "Watermark").
+  int first = 10;
+  int components = 96;    // eigenvectors used from `first` on: ⌊components/3⌋ triplets
+  // Cells of the median's relative position t = (Cinter − Cmin)/(Cmax − Cmin) ∈ [0, 1]: the bit is
+  // ⌊cells·t⌋ mod 2. Cayre et al.'s rule ("the half of [Cmin, Cmax] that holds Cinter, then the side of its
+  // midpoint") is cells = 4 exactly. More cells keep the rule's invariance (to scale, and to the smooth gain an
+  // attack applies to neighbouring eigenvectors alike) at a fraction of its cost: the median moves by at most
+  // one cell, (Cmax − Cmin)/cells, so the distortion falls as 1/cells while the noise a bit survives falls
+  // alike — worth it in the low band, where the triplets' range is the shape's and far above the noise.
+  int cells = 32;
+  // Margin, as a fraction of half a cell: the median is moved (if needed) to at least this far inside its
+  // cell from the cell's borders. (0, 1]; 1 = the cell's centre.
+  double strength = 1.0;
+  int iterations = 8;     // correction rounds (re-read, re-target) of the normal-only displacement, ≥ 1
+  // Guard window, in barycentric units of the lattice: the displacement is multiplied by a window that is 0
+  // where a lattice point is within `corner_guard` of a corner (1 − max barycentric) and rises smoothly to 1
+  // at twice that, times one that is 0 on the sides and 1 from `edge_guard` inwards. The corners are the
+  // seeds: an umbilic's position comes from the surface around it, so a mark that reaches the seeds moves
+  // them and the detector builds other patches. On the sides two patches meet (each drawn in its own map):
+  // a mark that vanishes there makes the patches' marks add up continuously on the original mesh.
+  // 0 = no guard. (Head: seed motion under the mark, median 0.19 % of the diagonal without guard, 0.03 % with
+  // 0.3.)
+  double corner_guard = 0.3;
+  double edge_guard = 0.1;
 };
+
+// The guard window of every lattice point of `level` (lattice order), see HeightOptions::corner_guard.
+std::vector<double> guard_window(int level, double corner_guard, double edge_guard);
+
+// The triplet rule on the median's cell coordinate x = cells·t, t = (Cinter − Cmin)/(Cmax − Cmin) ∈ [0, 1]:
+// bit ⌊x⌋ mod 2 and a soft value in [−1, 1], the signed distance to the nearest cell border in half cells
+// (+ for bit 1, − for bit 0).
+struct CellReading {
+  bool bit = false;
+  double soft = 0;
+};
+CellReading read_cell(double x, int cells);
+// The nearest cell coordinate to x that reads `bit` at least `margin` half cells inside its cell.
+double target_cell(double x, bool bit, int cells, double margin);
 
 int height_triplets(const HeightOptions& o);
 // The bit layout of the height triplets (spectral::bit_layout over ⌊components/3⌋ triplets).

@@ -37,6 +37,8 @@ std::vector<umbilics::Umbilic> seeds_to_canonical(const CanonicalMesh& c, std::v
 }
 
 std::vector<umbilics::Umbilic> features_of(const Mesh& canonical, const WatermarkOptions& o) {
+  if (o.sync_smoothing.iterations > 0)
+    return umbilics::detect_robust_umbilics(attacks::smoothing(canonical, o.sync_smoothing).mesh, o.features).selected;
   return umbilics::detect_robust_umbilics(canonical, o.features).selected;
 }
 
@@ -72,6 +74,8 @@ std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
 }
 
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds, const WatermarkOptions& o) {
+  const Mesh smoothed = o.sync_smoothing.iterations > 0 ? attacks::smoothing(m, o.sync_smoothing).mesh : Mesh{};
+  const Mesh& geo = o.sync_smoothing.iterations > 0 ? smoothed : m;
   Synchronized s;
   s.seeds = std::move(seeds);
   std::vector<geodesic::SurfacePoint> points;
@@ -80,11 +84,11 @@ Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics:
   // virtual seeds from one deterministic start (the lexicographically smallest vertex: index-free).
   if (points.empty()) {
     int v0 = 0;
-    for (int v = 1; v < static_cast<int>(m.nv()); ++v)
-      if (partition::position_less(m.V[v], m.V[v0])) v0 = v;
-    points.push_back(geodesic::vertex_point(m, t, v0));
+    for (int v = 1; v < static_cast<int>(geo.nv()); ++v)
+      if (partition::position_less(geo.V[v], geo.V[v0])) v0 = v;
+    points.push_back(geodesic::vertex_point(geo, t, v0));
   }
-  s.partition = partition::partition(m, t, points, o.partition);
+  s.partition = partition::partition(geo, t, points, o.partition);
   // The lattice must be the exact image of the regular uv lattice (transfer() inverts that map), so the
   // watertight stitching of shared sides and corners is off; the Hausdorff report is not needed.
   remesh::RemeshOptions ro;
@@ -96,9 +100,29 @@ Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics:
   return s;
 }
 
+std::vector<std::uint8_t> weighted_majority(const std::vector<spectral::PatchVote>& votes, int bits, std::vector<double>* tally) {
+  const auto B = static_cast<std::size_t>(std::max(bits, 0));
+  std::vector<double> soft(B, 0.0), count(B, 0.0), weight(votes.size(), 1.0);
+  for (const auto& v : votes)
+    for (std::size_t b = 0; b < B; ++b) soft[b] += v.sum.at(b);
+  std::vector<std::uint8_t> out(B, 0);
+  for (int round = 0; round < 4; ++round) {  // plain majority, then three re-weighted rounds
+    std::fill(count.begin(), count.end(), 0.0);
+    for (std::size_t k = 0; k < votes.size(); ++k)
+      for (std::size_t b = 0; b < B; ++b) count[b] += weight[k] * (votes[k].bits.at(b) ? 1.0 : -1.0);
+    for (std::size_t b = 0; b < B; ++b) out[b] = count[b] > 0 || (count[b] == 0 && soft[b] > 0);
+    for (std::size_t k = 0; k < votes.size(); ++k) {
+      const double a = std::max(0.0, 1 - 2 * spectral::bit_error_rate(votes[k].bits, out));
+      weight[k] = a * a;
+    }
+  }
+  if (tally) *tally = count;
+  return out;
+}
+
 Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, const WatermarkOptions& o,
                        const std::vector<std::uint8_t>* expected) {
-  (void)m;
+  (void)m;  // the lattices in s already hold m's points
   const auto basis = basis_of(o);
   const auto layout = height_layout(key, o.mark, o.payload_bits);
   Detection d;
@@ -108,21 +132,13 @@ Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
       d.patches[k].seeds = s.patches[k].seeds;
-      d.patches[k].rotation = canonical_rotation(*basis, s.patches[k].mesh, o.mark.first);
-      votes[k] = spectral::vote(read_heights(*basis, s.patches[k].mesh, layout, o.mark), layout, o.payload_bits);
+      const Mesh& lattice = s.patches[k].mesh;
+      d.patches[k].rotation = canonical_rotation(*basis, lattice, o.mark.first);
+      votes[k] = spectral::vote(read_heights(*basis, lattice, layout, o.mark), layout, o.payload_bits);
       d.patches[k].bits = votes[k].bits;
     }
   });
-  // Majority of the patches per bit (patch order: a fixed summation order), ties by the summed soft values.
-  d.votes.assign(static_cast<std::size_t>(o.payload_bits), 0.0);
-  std::vector<double> soft(d.votes.size(), 0.0);
-  for (const auto& v : votes)
-    for (int b = 0; b < o.payload_bits; ++b) {
-      d.votes[b] += v.bits[b] ? 1.0 : -1.0;
-      soft[b] += v.sum[b];
-    }
-  d.bits.resize(d.votes.size());
-  for (std::size_t b = 0; b < d.votes.size(); ++b) d.bits[b] = d.votes[b] > 0 || (d.votes[b] == 0 && soft[b] > 0);
+  d.bits = weighted_majority(votes, o.payload_bits, &d.votes);
   for (auto& pr : d.patches) {
     pr.agreement = 1 - 2 * spectral::bit_error_rate(pr.bits, d.bits);
     d.agreement += pr.agreement;
@@ -150,8 +166,58 @@ Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o, co
   return read_payload(c.mesh, synchronize(c.mesh, t, features_of(c.mesh, o), o), key, o, expected);
 }
 
-std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level) {
+namespace {
+
+// Fig. 8.13 read as an interpolation: every original vertex inside a patch's uv triangle moves along its own
+// normal by the lattice's displacement at its uv (piecewise linear over the lattice cells), so the original
+// surface follows the marked lattice surface wherever the mesh is finer than the lattice. Contributions of
+// patches that overlap (each is drawn in its own map) add up; with the guard window (HeightOptions) a mark
+// vanishes on its patch's sides, so the sum is continuous.
+std::vector<Vec3> transfer_interpolate(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level) {
+  const int n = 1 << level;
+  const auto normals = vertex_normals(m);
+  std::vector<double> delta(m.nv(), 0.0);
+  for (std::size_t k = 0; k < s.patches.size(); ++k) {
+    const partition::Patch& P = s.partition.patches[k];
+    const auto& L = s.patches[k].mesh;
+    if (marked[k].size() != L.nv()) throw std::invalid_argument("watermark::transfer: lattice size mismatch");
+    const auto ln = vertex_normals(L);
+    const Eigen::Vector2d c0 = P.corners[P.corner[0]], c1 = P.corners[P.corner[1]], c2 = P.corners[P.corner[2]];
+    Eigen::Matrix2d E;
+    E.col(0) = c1 - c0;
+    E.col(1) = c2 - c0;
+    if (std::abs(E.determinant()) < 1e-300) continue;
+    const Eigen::Matrix2d Ei = E.inverse();
+    for (std::size_t lv = 0; lv < P.disk.vertices.size(); ++lv) {
+      const Eigen::Vector2d ab = Ei * (P.disk.uv[lv] - c0);
+      constexpr double kTol = -1e-9;
+      if (ab.x() < kTol || ab.y() < kTol || 1 - ab.x() - ab.y() < kTol) continue;
+      std::array<int, 3> idx;
+      Vec3 w;
+      lattice_weights(ab.x(), ab.y(), n, idx, w);
+      Vec3 d = Vec3::Zero(), nl = Vec3::Zero();
+      for (int j = 0; j < 3; ++j) {
+        d += w[j] * (marked[k][idx[j]] - L.V[idx[j]]);
+        nl += w[j] * ln[idx[j]];
+      }
+      const int v = P.disk.vertices[lv];
+      const double nn = nl.norm();
+      if (nn == 0) continue;
+      nl /= nn;
+      // Along the vertex normal to the marked surface: the lattice moved by d (along its normals).
+      delta[v] += d.dot(nl) / std::max(normals[v].dot(nl), 0.3);
+    }
+  }
+  std::vector<Vec3> out = m.V;
+  for (std::size_t v = 0; v < m.nv(); ++v) out[v] += delta[v] * normals[v];
+  return out;
+}
+
+}  // namespace
+
+std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level, Transfer mode) {
   if (marked.size() != s.patches.size()) throw std::invalid_argument("watermark::transfer: one marked lattice per patch expected");
+  if (mode == Transfer::kInterpolate) return transfer_interpolate(m, s, marked, level);
   // Tikhonov weight relative to the mean diagonal of BᵀB: small enough to reproduce the mark where the mesh
   // resolves it, large enough that a vertex only weakly tied to the lattice (grazing normals) is not thrown.
   constexpr double kRidge = 0.05;
@@ -217,14 +283,23 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   Synchronized s = synchronize(cur, t, features_of(cur, o), o);
   e.seeds = static_cast<int>(s.seeds.size());
   e.patches = static_cast<int>(s.patches.size());
+  // Each round re-embeds into the patches the detector finds, which can also overwrite a state it read well
+  // (the seeds move again): the marked state the blind detector reads best (lowest BER, earliest on ties —
+  // the least distortion) is kept.
+  std::vector<Vec3> best_V;
+  double best_ber = 2;
   for (int round = 0;; ++round) {
     const Detection d = read_payload(cur, s, key, o, &payload);
     e.round_ber.push_back(d.ber);
-    // Stop once the blind detector reads the payload from a marked mesh and every patch carries it.
-    bool all = round > 0 && d.recovered;
-    for (const auto& p : d.patches) all = all && p.ber == 0.0;
-    if (all || round == o.rounds) {
+    if (round > 0 && d.ber < best_ber) {
+      best_ber = d.ber;
+      best_V = cur.V;
       e.check = d;
+      e.rounds = round;
+    }
+    // Stop once the blind detector reads the payload from a marked mesh.
+    if ((round > 0 && d.recovered) || round == o.rounds) {
+      cur.V = best_V;
       break;
     }
     // Embed into the patches the detector finds on the current mesh.
@@ -232,8 +307,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, s.patches[k].mesh, payload, layout, o.mark);
     });
-    cur.V = transfer(cur, s, marked, o.level);
-    ++e.rounds;
+    cur.V = transfer(cur, s, marked, o.level, o.transfer);
     s = synchronize(cur, t, features_of(cur, o), o);
   }
   // Back to the input's vertex order (connectivity untouched).

@@ -4,32 +4,35 @@
 // watermark to the original vertices (Fig. 8.13) — and its blind detector (re-synchronisation by the same
 // chain on the possibly attacked mesh, majority vote over patches).
 //
-// Choices where the chapter is silent:
-//  * Transfer (Fig. 8.13). The chapter projects the original points on the watermarked remeshed surface along
-//    their normals. Taken literally that replaces the mesh by its lattice approximation and flattens every
-//    detail finer than the lattice spacing; interpolating the lattice's displacement at each vertex instead
-//    keeps the detail but low-passes the mark (measured on max-planck-remesh10k, band 90–290 at L = 5: the
-//    detector, re-sampling at the very same parameters, read patch BER 0.43). We move the original vertices
-//    along their normals by the regularised least-squares offsets whose effect on the re-sampled lattice
-//    points (each a barycentric mix of three vertices) is the mark's normal component there. Where the mesh
-//    has fewer vertices than its patches' lattices (max-planck-remesh10k: 32 × 561 points for 10 000
-//    vertices) the mark cannot be represented in full — the chapter's own condition, §8.4: "at least equal to
-//    the number of points of the remeshed triangles". (Asking only for the read coefficients, with minimum-norm
-//    offsets per patch, was tried: overlapping patches then fight over their shared vertices and the offsets
-//    diverge.)
+// Choices where the chapter is silent (each measured with bench/watermark/study_sync, README "Watermark"):
 //  * Triplets of the height (height.hpp): the patch's height over its own plane on three consecutive
 //    eigenvectors, because only the surface's shape — not the lattice's in-plane coordinates, which are the
-//    parameterization — survives the transfer to the original vertices and the detector's re-sampling.
+//    parameterization — survives the transfer to the original vertices and the detector's re-sampling. The
+//    rule is Cayre's on finer cells (HeightOptions::cells), in a low band (10–106) and with a guard window
+//    that keeps the mark off the seeds and the patch sides.
+//  * Transfer (Fig. 8.13). The chapter projects the original points on the watermarked remeshed surface along
+//    their normals. Taken literally that replaces the mesh by its lattice approximation and flattens every
+//    detail finer than the lattice spacing; we move the original vertices along their normals instead, by
+//    regularised least squares (re-sampling each patch at its lattice parameters gives the mark back) or by
+//    interpolating the lattice displacement at each vertex's uv (Transfer). Where the mesh has fewer
+//    vertices than its patches' lattices the mark cannot be represented in full — the chapter's own
+//    condition, §8.4: "at least equal to the number of points of the remeshed triangles".
+//  * Synchronisation on a smoothed copy (sync_smoothing): the umbilics, the geodesic Delaunay partition and its
+//    harmonic maps are computed on a Taubin-smoothed copy, the lattice points placed on the mesh itself. The
+//    mark is a small bump field the copy does not see, so it moves the detector's seeds far less (horse: all
+//    ten within 0.11 % of the diagonal after marking).
 //  * Lattice rotation: from the shape's own low frequencies (height.hpp: canonical_rotation).
 //  * Vote. Each patch votes its bits (a bit repeated within the patch: sum of its soft values); the payload is
-//    the per-bit majority of the patches, ties broken by the summed soft values. "Present" is decided by the
-//    patches' agreement with the decoded payload (mean of 1 − 2·BER_patch): ≈ 1 when marked, ≈ 1/√patches
-//    when not.
+//    the per-bit majority of the patches re-weighted by their agreement (weighted_majority), ties broken by
+//    the summed soft values. "Present" is decided by the patches' agreement with the decoded payload (mean of
+//    1 − 2·BER_patch): ≈ 1 when every patch reads it, ≈ 1/√patches when unmarked.
 //  * Embedding rounds. The mark moves the surface, so the umbilics (hence patches) the detector finds on the
-//    marked mesh can differ slightly from the embedder's. Round r re-runs the blind detector from scratch on
-//    the current mesh and re-embeds into the patches *it* finds, until it reads the payload exactly.
+//    marked mesh can differ from the embedder's. Round r re-runs the blind detector from scratch on the
+//    current mesh and re-embeds into the patches *it* finds, until it reads the payload exactly; the state it
+//    read best is returned.
 //  * Everything runs on the mesh in canonical order (mesh.hpp: canonical_order), so the result does not
 //    depend on the vertex and face order of the input (the `reorder` attack changes no bit).
+#include "attacks/attacks.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/topology.hpp"
 #include "partition/partition.hpp"
@@ -45,8 +48,37 @@
 
 namespace umbi::watermark {
 
+// How the marked lattices reach the original vertices (Fig. 8.13), see transfer().
+enum class Transfer {
+  kInterpolate,   // each vertex moves by the lattice displacement at its uv (the mesh finer than the lattice)
+  kLeastSquares,  // regularised least squares: re-sampling gives the lattice's displacement back
+};
+
 struct WatermarkOptions {
-  umbilics::UmbilicsOptions features;     // the robust umbilics (seeds)
+  // The robust umbilics (seeds), with two changes from the feature-point defaults. No final polynomial fit of
+  // their position: the fit spans ~6 edges, the scale at which the mark itself bends the surface, and moved a
+  // quarter of Head's seeds by over 1 % of the diagonal after marking (0.3 % without it) — synchronisation
+  // needs stable points more than accurate ones. And one seed per 10 % neighbourhood instead of 5 %: larger
+  // patches hold more vertices per lattice point (the transfer needs them; bunny-libigl's 3485 vertices made
+  // 79 patches at 5 %) and fewer seeds mean fewer that can be lost.
+  umbilics::UmbilicsOptions features = [] {
+    umbilics::UmbilicsOptions f;
+    f.select.refine_edges = 0;
+    f.select.nms_percent = 10;
+    return f;
+  }();
+  // Synchronisation on a smoothed copy of the mesh: the umbilics are detected, and the geodesic partition and
+  // its harmonic maps computed, on the copy (same connectivity, so faces, barycentric coordinates and maps
+  // carry over); only the lattice points are then placed on the mesh itself. The mark is a small bump field
+  // that the smoothed surface does not see, so it cannot move the seeds, flip the geodesic Delaunay triangles
+  // or bend the maps. iterations = 0: everything on the mesh itself.
+  attacks::SmoothingOptions sync_smoothing = [] {  // Taubin λ|μ, volume-preserving
+    attacks::SmoothingOptions s;
+    s.iterations = 40;
+    s.lambda = 0.5;
+    s.taubin_mu = -0.53;
+    return s;
+  }();
   // Geodesic Delaunay partition. The watermark uses the circle-map construction (triangle_maps = false): its
   // lattice moves ~3× less when the seeds move by 0.2 % of the diagonal (horse: median 0.16 % against 0.45 %),
   // and re-synchronisation is what the detector needs.
@@ -58,8 +90,14 @@ struct WatermarkOptions {
   int level = 5;                          // remesh level L: (2^L + 1)(2^L + 2)/2 lattice points per patch
   spectral::Laplacian laplacian = spectral::Laplacian::kCombinatorial;
   HeightOptions mark;                     // band (first, components), strength, correction rounds
-  int payload_bits = 64;                  // payload length
-  int rounds = 2;                         // embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion)
+  // Payload length. Each patch carries the whole payload on ⌊components/3⌋ triplets, so the payload is at most
+  // that; 16 by default because the band must stay low (64 bits need 192 eigenvectors, up to the 202nd, which
+  // the transfer reproduces badly: a third of the triplets wrong on Head even at the embedder's own uv).
+  int payload_bits = 16;
+  int rounds = 6;                         // embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion)
+  // Least squares: at the embedder's own uv 10 % of the triplets are read wrong on Head, against 16 % with
+  // the interpolation (the mesh is not much finer than the lattice: 312 vertices a patch for 561 points).
+  Transfer transfer = Transfer::kLeastSquares;
   // A watermark is declared present when the patches' mean agreement with the decoded payload reaches this
   // (1 = every patch reads the same payload; ≈ 1/√patches on an unmarked mesh).
   double detect_agreement = 0.75;
@@ -84,7 +122,7 @@ struct PatchResult {
 
 struct Detection {
   std::vector<std::uint8_t> bits;  // decoded payload (weighted majority over patches)
-  std::vector<double> votes;       // per payload bit, patches voting 1 minus patches voting 0 (> 0 ⇒ 1)
+  std::vector<double> votes;       // per payload bit, weighted patch votes for 1 minus those for 0 (> 0 ⇒ 1)
   std::vector<PatchResult> patches;
   int seeds = 0;
   double agreement = 0;            // mean patch agreement with the decoded payload
@@ -92,6 +130,14 @@ struct Detection {
   double ber = -1;                 // against the expected payload (−1: none given)
   bool recovered = false;          // ber == 0
 };
+
+// The payload from the patches' votes: per-bit majority of the patches, then three rounds weighing patch k by
+// max(0, agreement_k)², agreement = 1 − 2·(its bits' distance to the previous decoding). A patch the detector
+// rebuilt from other seeds than the embedder's reads noise (agreement ≈ 0 ± 1/√bits), a synchronised one the
+// payload (≈ 1), so the noise loses its vote. Ties go to the summed soft values. `tally` (if given): the last
+// round's weighted votes for 1 minus those for 0, per bit.
+std::vector<std::uint8_t> weighted_majority(const std::vector<spectral::PatchVote>& votes, int bits,
+                                            std::vector<double>* tally = nullptr);
 
 // Reads the payload from a synchronized mesh (m must be the mesh `s` was built on).
 Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, const WatermarkOptions& o,
@@ -108,7 +154,7 @@ Detection detect_with_seeds(const Mesh& m, const std::vector<umbilics::Umbilic>&
 struct Embedding {
   Mesh mesh;                        // watermarked: the input's connectivity and vertex order
   std::vector<std::uint8_t> payload;
-  int rounds = 0;                   // embedding rounds run
+  int rounds = 0;                   // embedding rounds of the state returned (the best-read one)
   std::vector<double> round_ber;    // blind detector's BER before each re-embedding round and at the end
   // The blind detector's reading after the last round: umbilics, partition and remesh re-run from scratch on
   // the marked mesh (in the canonical order of the unmarked input; detect(mesh) re-sorts the moved vertices,
@@ -120,11 +166,12 @@ struct Embedding {
 };
 Embedding embed(const Mesh& m, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o);
 
-// Moves the vertices of `m` along their normals so that re-sampling each patch at its lattice parameters gives
-// the marked lattice's normal displacement (marked[k] − s.patches[k].mesh.V), in the regularised
-// least-squares sense (Fig. 8.13; see the header comment).
-// Returns the new vertex positions.
-std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level);
+// Moves the vertices of `m` along their normals by the marked lattices' displacement (marked[k] −
+// s.patches[k].mesh.V): kInterpolate — at each vertex's uv in the patches containing it; kLeastSquares — so that
+// re-sampling each patch at its lattice parameters gives the displacement back, in the regularised
+// least-squares sense (Fig. 8.13; see the header comment). Returns the new vertex positions.
+std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level,
+                           Transfer mode = Transfer::kInterpolate);
 
 // The key of a user-given string (CLI --key): hash_string, so any text is a key.
 std::uint64_t key_from_string(const std::string& key);

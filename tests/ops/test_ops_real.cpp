@@ -202,8 +202,8 @@ TEST_F(RealOps, SlurmJobArrayMergesToTheSingleRun) {
 
 // The watermark part of the nightly (configs/nightly_watermark.yaml) in small: embed → attack → blind detect
 // on the shared collection's 3485-vertex bunny, 2 cells, one embedding round (~3 s a run). A re-run at 1
-// thread regresses against the 2-thread run with exit 0; a larger margin (watermark.strength 0.3 → 0.6)
-// moves the vertices further, so the embedding's distortion (mrms_diag, lower is better) is worse: exit 1.
+// thread regresses against the 2-thread run with exit 0; coarser cells (watermark.cells 32 → 8) move the
+// medians up to four times further, so the embedding's distortion (mrms_diag, lower is better) is worse: exit 1.
 TEST(RealOpsWatermark, RegressAgainstItselfPassesAndAgainstAMoreVisibleMarkFails) {
   const fs::path data = UMBI_TEST_SHARED_DATA;
   if (!fs::exists(data / "bunny-libigl.off")) GTEST_SKIP() << "needs the shared collection (bunny-libigl.off) in " << data;
@@ -221,11 +221,11 @@ TEST(RealOpsWatermark, RegressAgainstItselfPassesAndAgainstAMoreVisibleMarkFails
     return (tmp / name).string();
   };
   const std::string base = run_into("base", {"--threads", "2"}), same = run_into("same", {"--threads", "1"});
-  const std::string weak = run_into("weak", {"--set", "watermark.strength=0.6"});
+  const std::string weak = run_into("weak", {"--set", "watermark.cells=8"});
   std::string out;
   EXPECT_EQ(run(UMBI_BINARY, {"regress", "--baseline", base, "--current", same}, &out), 0) << out;
   EXPECT_NE(out.find("2 matched"), std::string::npos) << out;
-  // Whatever the blind BER does (it is near 0.5 today), the distortion is worse: the report names it.
+  // Whatever the blind BER does, the distortion is worse: the report names it.
   EXPECT_EQ(run(UMBI_BINARY, {"regress", "--baseline", base, "--current", weak, "--absolute-column", "ber=0.02"}, &out), 1) << out;
   EXPECT_NE(out.find("mrms_diag"), std::string::npos) << out;
   const auto r = engine::compare_results(base, weak, {});

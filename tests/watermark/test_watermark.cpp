@@ -142,6 +142,18 @@ TEST_F(BlindRoundTrip, ReorderedInputGivesTheReorderedEmbedding) {
   EXPECT_EQ(e.check.bits, marked_->check.bits);
 }
 
+// A rotation, uniform scaling and translation of the marked mesh changes no bit the detector reads.
+TEST_F(BlindRoundTrip, SimilarityChangesNoBit) {
+  attacks::AttackOptions a;
+  a.type = "rst";
+  const auto moved = attacks::apply_attack(marked_->mesh, a, 21);
+  const auto d0 = watermark::detect(marked_->mesh, key_, *options_, payload_);
+  const auto d1 = watermark::detect(moved.mesh, key_, *options_, payload_);
+  EXPECT_EQ(d1.bits, d0.bits);
+  EXPECT_EQ(d1.ber, d0.ber);
+  EXPECT_EQ(d1.patches.size(), d0.patches.size());
+}
+
 TEST_F(BlindRoundTrip, WrongKeyReadsUnrelatedBits) {
   const auto d = watermark::detect(marked_->mesh, key_ + 1, *options_, payload_);
   EXPECT_GT(d.ber, 0.25);
@@ -194,11 +206,11 @@ TEST(WatermarkCommands, EmbedThenDetectPrintTheirReport) {
   if (!std::filesystem::exists(in)) GTEST_SKIP() << "shared collection not found";
   const auto out = (std::filesystem::temp_directory_path() / ("umbi_wm_" + std::to_string(::getpid()) + ".off")).string();
   int rc = -1;
-  const std::string e = run_binary("embed " + in + " " + out + " --key secret --payload 0123456789abcdef", rc);
+  const std::string e = run_binary("embed " + in + " " + out + " --key secret --payload c0de", rc);
   ASSERT_EQ(rc, 0) << e;
   EXPECT_NE(e.find("mrms="), std::string::npos) << e;
   EXPECT_EQ(load_mesh(out).mesh.F, load_mesh(in).mesh.F);
-  const std::string d = run_binary("detect " + out + " --key secret --payload 0123456789abcdef", rc);
+  const std::string d = run_binary("detect " + out + " --key secret --payload c0de", rc);
   EXPECT_EQ(rc, 0) << d;
   const auto last = d.substr(d.rfind("ber="));
   EXPECT_TRUE(std::regex_match(last, std::regex(R"(ber=[0-9.e-]+ recovered=[01] patches=[0-9]+\n?)"))) << last;

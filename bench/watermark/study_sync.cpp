@@ -1,0 +1,249 @@
+// study_sync MESH [perturbation] [level]: how well the detector's synchronisation survives a small change of
+// the surface, measured in the quantity the watermark reads — the height coefficients of each patch.
+//   perturbation: "mark" (the default embedding, one round), or "noise:P" (uniform noise, P % of the diagonal).
+// Reports, for the original mesh's seeds (selected umbilics): how far the nearest re-detected seed is; how many
+// patches (seed triples) are found again; and per eigenvector band the coefficient change of the matched
+// patches relative to the band's rms coefficient — separately for the embedder's own seeds re-partitioned on
+// the changed surface ("same seeds": partition + remesh noise) and for the re-detected seeds ("blind").
+#include "attacks/attacks.hpp"
+#include "mesh/io.hpp"
+#include "watermark/watermark.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+using namespace umbi;
+
+namespace {
+
+struct PatchKey {
+  std::array<int, 3> s;
+  bool operator<(const PatchKey& o) const { return s < o.s; }
+};
+
+// Height coefficients 0..count of every patch, in its canonical rotation.
+std::vector<Eigen::VectorXd> height_coefficients(const spectral::SpectralBasis& b, const watermark::Synchronized& s, int first) {
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& p : s.patches) {
+    const auto perm = spectral::rotate_lattice(b.level, watermark::canonical_rotation(b, p.mesh, first));
+    const auto f = spectral::patch_frame(p.mesh, 0);
+    const Vec3 z = f.axes.row(2).transpose();
+    Eigen::VectorXd h(p.mesh.nv());
+    for (std::size_t v = 0; v < p.mesh.nv(); ++v) h[v] = z.dot(p.mesh.V[perm[v]] - f.origin);
+    out.push_back(b.analysis * h);
+  }
+  return out;
+}
+
+void compare(const char* what, const spectral::SpectralBasis& b, const watermark::Synchronized& a, const watermark::Synchronized& c,
+             const std::vector<int>& seed_map, int first) {
+  // seed_map: a's seed index → c's seed index (−1: lost)
+  std::map<PatchKey, int> cp;
+  for (std::size_t k = 0; k < c.patches.size(); ++k) {
+    auto s = c.partition.patches[k].seeds;
+    std::sort(s.begin(), s.end());
+    cp[{s}] = static_cast<int>(k);
+  }
+  const auto ca = height_coefficients(b, a, first), cc = height_coefficients(b, c, first);
+  const std::vector<int> edges = {1, 10, 20, 50, 100, 150, 250, 350, 450};
+  std::vector<std::vector<double>> rel(edges.size() - 1);
+  int matched = 0, rot = 0, unmapped = 0;
+  double corner_move = 0;
+  for (std::size_t k = 0; k < a.patches.size(); ++k) {
+    std::array<int, 3> s = a.partition.patches[k].seeds;
+    bool ok = true;
+    for (int& x : s) {
+      if (x >= static_cast<int>(seed_map.size()) || seed_map[x] < 0) { ok = false; ++unmapped; break; }
+      x = seed_map[x];
+    }
+    if (!ok) continue;
+    std::sort(s.begin(), s.end());
+    auto it = cp.find({s});
+    if (it == cp.end()) continue;
+    ++matched;
+    const int j = it->second;
+    rot += watermark::canonical_rotation(b, a.patches[k].mesh, first) != watermark::canonical_rotation(b, c.patches[j].mesh, first);
+    for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
+      const int lo = edges[e], hi = std::min<int>(edges[e + 1], b.size());
+      if (lo >= hi) continue;
+      const double ref = ca[k].segment(lo, hi - lo).norm() / std::sqrt(hi - lo);
+      for (int i = lo; i < hi; ++i) rel[e].push_back(std::abs(ca[k][i] - cc[j][i]) / ref);
+    }
+    (void)corner_move;
+  }
+  std::printf("%-10s patches %zu → matched %d, lost seed %d, other triangulation %d (rotation changed on %d); median |Δc|/rms(c) per band:", what, a.patches.size(), matched, unmapped,
+              static_cast<int>(a.patches.size()) - matched - unmapped, rot);
+  for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
+    if (rel[e].empty()) continue;
+    std::sort(rel[e].begin(), rel[e].end());
+    std::printf("  [%d,%d) %.3f", edges[e], edges[e + 1], rel[e][rel[e].size() / 2]);
+  }
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P] [level=L first=F components=K strength=S iterations=I guard=G rounds=R]\n");
+    return 2;
+  }
+  const std::string pert = argc > 2 ? argv[2] : "mark";
+  watermark::WatermarkOptions o;
+  o.rounds = 1;
+  // Further arguments: name=value for level, first, components, strength, iterations, guard, rounds.
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto eq = a.find('=');
+    const std::string k = a.substr(0, eq);
+    const double v = std::atof(a.c_str() + eq + 1);
+    if (k == "level") o.level = static_cast<int>(v);
+    else if (k == "first") o.mark.first = static_cast<int>(v);
+    else if (k == "components") o.mark.components = static_cast<int>(v);
+    else if (k == "strength") o.mark.strength = v;
+    else if (k == "iterations") o.mark.iterations = static_cast<int>(v);
+    else if (k == "guard") o.mark.corner_guard = v;
+    else if (k == "rounds") o.rounds = static_cast<int>(v);
+    else if (k == "track") o.features.select.track_down = v != 0;
+    else if (k == "cells") o.mark.cells = static_cast<int>(v);
+    else if (k == "bits") o.payload_bits = static_cast<int>(v);
+    else if (k == "smooth") o.sync_smoothing.iterations = static_cast<int>(v);
+    else if (k == "lambda") o.sync_smoothing.lambda = v;
+    else if (k == "mu") o.sync_smoothing.taubin_mu = v;
+    else if (k == "candmin") o.features.select.candidate_min_percent = v;
+    else if (k == "nms") o.features.select.nms_percent = v;
+    else if (k == "maxsel") o.features.select.max_selected = static_cast<int>(v);
+    else if (k == "votemin") o.features.select.vote_min_percent = v;
+    else if (k == "edge") o.mark.edge_guard = v;
+    else if (k == "ls") o.transfer = v != 0 ? watermark::Transfer::kLeastSquares : watermark::Transfer::kInterpolate;
+    else if (k == "refine") o.features.select.refine_edges = v;
+    else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
+  }
+  const Mesh in = load_mesh(argv[1]).mesh;
+  const auto c0 = canonical_order(in);
+  const Mesh& m0 = c0.mesh;
+  const double diag = bbox_diagonal(m0);
+  Mesh m1;
+  const std::uint64_t key = 7;
+  const auto payload = watermark::default_payload(key, o.payload_bits);
+  if (pert == "mark") {
+    const auto e = watermark::embed(m0, key, payload, o);
+    m1 = e.mesh;
+    std::printf("embedded: MRMS %.4f %% Hausdorff %.4f %%; blind BER before each round:", e.mrms_percent, e.hausdorff_percent);
+    for (double x : e.round_ber) std::printf(" %.3f", x);
+    std::printf("\n");
+  } else if (pert.rfind("noise:", 0) == 0) {
+    attacks::AttackOptions a;
+    a.type = "noise";
+    a.strength = std::atof(pert.c_str() + 6);
+    m1 = attacks::apply_attack(m0, a, 11).mesh;
+  } else {
+    std::fprintf(stderr, "unknown perturbation %s\n", pert.c_str());
+    return 2;
+  }
+  double ms = 0;
+  for (std::size_t v = 0; v < m0.nv(); ++v) ms += (m1.V[v] - m0.V[v]).squaredNorm();
+  std::printf("%s: %zu vertices, perturbation %s, vertex rms %.4f %% of the diagonal, level %d\n", argv[1], m0.nv(), pert.c_str(),
+              100 * std::sqrt(ms / m0.nv()) / diag, o.level);
+  const Topology t0 = Topology::build(m0);
+  auto seeds_of = [&](const Mesh& m) {
+    return umbilics::detect_robust_umbilics(o.sync_smoothing.iterations > 0 ? attacks::smoothing(m, o.sync_smoothing).mesh : m, o.features).selected;
+  };
+  const auto S0 = seeds_of(m0);
+  const auto S1 = seeds_of(m1);
+  // Seed motion: nearest re-detected seed of the same type.
+  std::vector<int> map(S0.size(), -1);
+  std::vector<double> dist;
+  for (std::size_t i = 0; i < S0.size(); ++i) {
+    double best = 1e300;
+    for (std::size_t j = 0; j < S1.size(); ++j)
+      if (S1[j].wedge == S0[i].wedge) {
+        const double d = (S0[i].position - S1[j].position).norm();
+        if (d < best) { best = d; if (d < 0.01 * diag) map[i] = static_cast<int>(j); }
+      }
+    dist.push_back(100 * best / diag);
+  }
+  if (std::getenv("STUDY_VERBOSE")) {
+    for (std::size_t i = 0; i < S0.size(); ++i)
+      std::printf("  seed %2zu %s score %d scale %d |H| %.3g → nearest %.3f %%\n", i, S0[i].wedge ? "W" : "T", S0[i].score, S0[i].scale,
+                  std::abs(S0[i].H), dist[i]);
+    for (std::size_t j = 0; j < S1.size(); ++j) {
+      bool used = false;
+      for (int x : map) used |= x == static_cast<int>(j);
+      if (!used) {
+        double best = 1e300;
+        for (const auto& u : S0) best = std::min(best, (u.position - S1[j].position).norm());
+        std::printf("  new  %2zu %s score %d scale %d |H| %.3g, nearest old %.3f %%\n", j, S1[j].wedge ? "W" : "T", S1[j].score, S1[j].scale,
+                    std::abs(S1[j].H), 100 * best / diag);
+      }
+    }
+  }
+  std::sort(dist.begin(), dist.end());
+  std::printf("seeds %zu → %zu; nearest same-type distance %% diag: min %.3f q1 %.3f median %.3f q3 %.3f max %.3f\n", S0.size(), S1.size(),
+              dist.front(), dist[dist.size() / 4], dist[dist.size() / 2], dist[3 * dist.size() / 4], dist.back());
+  const auto b = spectral::basis_for_level(o.level, 0, o.laplacian);
+  const auto s0 = watermark::synchronize(m0, t0, S0, o);
+  {
+    // The spectral step alone (own lattice) and the transfer alone (re-sampled at the very same uv).
+    const auto layout = watermark::height_layout(key, o.mark, o.payload_bits);
+    const auto bb = spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
+    std::vector<std::vector<Vec3>> marked(s0.patches.size());
+    int wrong = 0, total = 0;
+    double lat = 0;
+    std::size_t nl = 0;
+    for (std::size_t k = 0; k < s0.patches.size(); ++k) {
+      marked[k] = watermark::embed_heights(*bb, s0.patches[k].mesh, payload, layout, o.mark);
+      const auto r = watermark::read_heights(*bb, Mesh{marked[k], s0.patches[k].mesh.F}, layout, o.mark);
+      for (std::size_t j = 0; j < r.bits.size(); ++j) wrong += r.bits[j] != payload[layout.bit_of[j]], ++total;
+      for (std::size_t v = 0; v < marked[k].size(); ++v) lat += (marked[k][v] - s0.patches[k].mesh.V[v]).squaredNorm(), ++nl;
+    }
+    Mesh cm = m0;
+    cm.V = watermark::transfer(m0, s0, marked, o.level, o.transfer);
+    watermark::Synchronized su = s0;
+    remesh::RemeshOptions ro;
+    ro.level = o.level;
+    ro.merge_shared_edges = ro.merge_corners = ro.hausdorff = false;
+    su.patches = remesh::remesh(cm, s0.partition, ro);
+    int wrong_uv = 0;
+    for (std::size_t k = 0; k < su.patches.size(); ++k) {
+      const auto r = watermark::read_heights(*bb, su.patches[k].mesh, layout, o.mark);
+      for (std::size_t j = 0; j < r.bits.size(); ++j) wrong_uv += r.bits[j] != payload[layout.bit_of[j]];
+    }
+    std::printf("one round: wrong triplets on the own lattices %d / %d (lattice rms %.4f %%), after transfer at the same uv %d / %d\n",
+                wrong, total, 100 * std::sqrt(lat / nl) / diag, wrong_uv, total);
+  }
+  const auto s_same = watermark::synchronize(m1, t0, S0, o);
+  std::vector<int> id(s0.partition.seeds.size());
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<int>(i);
+  compare("same seeds", *b, s0, s_same, id, o.mark.first);
+  auto report = [&](const char* what, const watermark::Synchronized& s) {
+    const auto d = watermark::read_payload(m1, s, key, o, &payload);
+    std::vector<double> pb;
+    for (const auto& p : d.patches) pb.push_back(p.ber);
+    std::sort(pb.begin(), pb.end());
+    std::printf("%-10s read: BER %.3f, agreement %.3f, patch BER min %.3f median %.3f\n", what, d.ber, d.agreement, pb.empty() ? -1 : pb.front(),
+                pb.empty() ? -1 : pb[pb.size() / 2]);
+  };
+  report("same seeds", s_same);
+  const auto s1 = watermark::synchronize(m1, t0, S1, o);
+  // Every partition seed (umbilics and the virtual ones) to the nearest of the detector's within 1 %.
+  std::vector<int> pmap(s0.partition.seeds.size(), -1);
+  int virt_lost = 0;
+  for (std::size_t i = 0; i < pmap.size(); ++i) {
+    const Vec3 p = geodesic::position(m0, s0.partition.seeds[i]);
+    double best = 0.01 * diag;
+    for (std::size_t j = 0; j < s1.partition.seeds.size(); ++j) {
+      const double d = (p - geodesic::position(m1, s1.partition.seeds[j])).norm();
+      if (d < best) { best = d; pmap[i] = static_cast<int>(j); }
+    }
+    virt_lost += i >= S0.size() && pmap[i] < 0;
+  }
+  std::printf("virtual seeds %d → %d, lost %d\n", s0.partition.virtual_seeds, s1.partition.virtual_seeds, virt_lost);
+  compare("blind", *b, s0, s1, pmap, o.mark.first);
+  report("blind", s1);
+}

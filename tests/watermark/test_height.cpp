@@ -1,0 +1,183 @@
+// The height-triplet rule of one patch (§8.4, Cayre et al. 2003, generalised to finer cells), its guard
+// window, and the weighted vote over patches: exact rule identities, the nearest-target property checked by
+// brute force, the window's zeros and symmetry, and a guarded embedding read back on its own lattice with the
+// low band untouched.
+#include "mesh/random.hpp"
+#include "remesh/remesh.hpp"
+#include "watermark/height.hpp"
+#include "watermark/watermark.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace umbi;
+using namespace umbi::watermark;
+
+namespace {
+
+// Cayre's rule literally: the half of [Cmin, Cmax] holding Cinter, then the side of that half's midpoint.
+bool cayre_bit(double lo, double mid, double hi) {
+  const double m = 0.5 * (lo + hi);
+  const double half_mid = mid < m ? 0.5 * (lo + m) : 0.5 * (m + hi);
+  return mid >= half_mid;
+}
+
+TEST(CellRule, FourCellsIsCayreAndTwoCellsIsTheChaptersMedianAgainstMean) {
+  Rng rng(11);
+  for (int i = 0; i < 20000; ++i) {
+    const double lo = rng.uniform(-3, 1), hi = lo + rng.uniform(1e-3, 4), mid = rng.uniform(lo, hi);
+    const double t = (mid - lo) / (hi - lo);
+    EXPECT_EQ(read_cell(4 * t, 4).bit, cayre_bit(lo, mid, hi)) << lo << " " << mid << " " << hi;
+    // §8.4 "whether the median of the triplet is inferior or superior to the mean of the two other components"
+    EXPECT_EQ(read_cell(2 * t, 2).bit, mid >= 0.5 * (lo + hi)) << lo << " " << mid << " " << hi;
+  }
+}
+
+TEST(CellRule, SoftValueCarriesTheBitAndItsDistanceToTheBorder) {
+  for (int cells : {2, 4, 32}) {
+    for (int k = 0; k < cells; ++k) {
+      const CellReading centre = read_cell(k + 0.5, cells), near_border = read_cell(k + 0.01, cells);
+      EXPECT_EQ(centre.bit, k % 2 == 1);
+      EXPECT_NEAR(std::abs(centre.soft), 1.0, 1e-12);
+      EXPECT_NEAR(std::abs(near_border.soft), 0.02, 1e-9);
+      EXPECT_EQ(centre.soft > 0, centre.bit);
+      EXPECT_EQ(near_border.soft > 0, near_border.bit);
+    }
+  }
+}
+
+// target_cell returns a point reading the wanted bit with at least the margin, and no such point is closer
+// (brute force on a grid of 1e-4 cells).
+TEST(CellRule, TargetIsTheNearestPointWithTheBitAndMargin) {
+  Rng rng(5);
+  for (int cells : {2, 4, 32}) {
+    for (int i = 0; i < 300; ++i) {
+      const double x = rng.uniform(0, cells), margin = rng.uniform(0.05, 1.0);
+      const bool bit = rng.next() >> 63;
+      const double y = target_cell(x, bit, cells, margin);
+      const CellReading r = read_cell(y, cells);
+      ASSERT_EQ(r.bit, bit) << x << " " << y;
+      ASSERT_GE(std::abs(r.soft), margin - 1e-9) << x << " " << y;
+      double best = 1e300;
+      for (double z = 0; z < cells; z += 1e-4) {
+        const CellReading c = read_cell(z, cells);
+        if (c.bit == bit && std::abs(c.soft) >= margin) best = std::min(best, std::abs(z - x));
+      }
+      ASSERT_LE(std::abs(y - x), best + 2e-4) << x << " " << y;
+      if (read_cell(x, cells).bit == bit && std::abs(read_cell(x, cells).soft) >= margin) {
+        ASSERT_EQ(y, x);
+      }
+    }
+  }
+}
+
+TEST(GuardWindow, ZeroAtCornersAndSidesOneInsideAndRotationSymmetric) {
+  const int level = 5;
+  const Mesh lattice = remesh::regular_triangle(level);
+  const auto w = guard_window(level, 0.3, 0.1);
+  ASSERT_EQ(w.size(), lattice.nv());
+  int ones = 0;
+  for (std::size_t v = 0; v < lattice.nv(); ++v) {
+    const double a = lattice.V[v].x(), b = lattice.V[v].y(), c = 1 - a - b;
+    ASSERT_GE(w[v], 0.0);
+    ASSERT_LE(w[v], 1.0);
+    if (std::max({a, b, c}) > 0.7 + 1e-12 || std::min({a, b, c}) < 1e-12) {
+      EXPECT_EQ(w[v], 0.0) << a << " " << b;
+    }
+    if (std::max({a, b, c}) <= 0.4 && std::min({a, b, c}) >= 0.1) {
+      EXPECT_EQ(w[v], 1.0) << a << " " << b;
+    }
+    ones += w[v] == 1.0;
+  }
+  EXPECT_GT(ones, 0);
+  for (int r = 1; r < 3; ++r) {
+    const auto perm = spectral::rotate_lattice(level, r);
+    for (std::size_t v = 0; v < w.size(); ++v) EXPECT_NEAR(w[perm[v]], w[v], 1e-12);
+  }
+  const auto none = guard_window(level, 0, 0);
+  for (double x : none) EXPECT_EQ(x, 1.0);
+  EXPECT_THROW(guard_window(level, 0.34, 0), std::invalid_argument);
+}
+
+// A bumpy patch: regular_triangle(5) lifted to z = 0.05·sin(7x)·cos(5y) + 0.1·(x² + y²).
+Mesh bumpy_patch() {
+  Mesh m = remesh::regular_triangle(5);
+  for (Vec3& p : m.V) {
+    const double x = p.x() + 0.5 * p.y(), y = std::sqrt(3.0) / 2 * p.y();
+    p = Vec3(x, y, 0.05 * std::sin(7 * x) * std::cos(5 * y) + 0.1 * (x * x + y * y));
+  }
+  return m;
+}
+
+// The guarded embedding reads back on its own lattice, does not move the guarded points at all, and leaves
+// the coefficients below the band (the shape, and the rotation's pairs) as they were.
+TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
+  HeightOptions o;  // defaults: band 10–106, 32 cells, guards 0.3 / 0.1
+  const int bits = 16;
+  const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
+  const auto layout = height_layout(42, o, bits);
+  const auto payload = default_payload(42, bits);
+  const Mesh patch = bumpy_patch();
+  const auto marked = embed_heights(*basis, patch, payload, layout, o);
+  const Mesh out{marked, patch.F};
+  const auto r = read_heights(*basis, out, layout, o);
+  int wrong = 0;
+  for (std::size_t j = 0; j < r.bits.size(); ++j) wrong += r.bits[j] != payload[layout.bit_of[j]];
+  EXPECT_LE(wrong, 1) << "of " << r.bits.size() << " triplets";
+  EXPECT_EQ(spectral::vote(r, layout, bits).bits, payload);
+  const auto w = guard_window(5, o.corner_guard, o.edge_guard);
+  double moved = 0;
+  for (std::size_t v = 0; v < patch.nv(); ++v) {
+    if (w[v] == 0) EXPECT_EQ(marked[v], patch.V[v]) << v;
+    moved = std::max(moved, (marked[v] - patch.V[v]).norm());
+  }
+  EXPECT_GT(moved, 0.0);
+  // Low band, in the patch's own frame and rotation.
+  auto low = [&](const Mesh& m) {
+    const auto perm = spectral::rotate_lattice(5, canonical_rotation(*basis, m, o.first));
+    const auto f = spectral::patch_frame(m, 0);
+    const Vec3 z = f.axes.row(2).transpose();
+    Eigen::VectorXd h(m.nv());
+    for (std::size_t v = 0; v < m.nv(); ++v) h[v] = z.dot(m.V[perm[v]] - f.origin);
+    return Eigen::VectorXd(basis->analysis.topRows(o.first) * h);
+  };
+  const Eigen::VectorXd a = low(patch), b = low(out);
+  EXPECT_LT((a - b).norm(), 0.02 * a.norm()) << (a - b).norm() << " of " << a.norm();
+  EXPECT_EQ(canonical_rotation(*basis, patch, o.first), canonical_rotation(*basis, out, o.first));
+}
+
+// Ten patches that read the payload with a few errors each, and twenty-five that read noise (patches built
+// from other seeds): the re-weighted majority recovers the payload and gives the noise almost no weight.
+TEST(WeightedMajority, NoisePatchesLoseTheirVote) {
+  const int bits = 16;
+  const auto payload = default_payload(3, bits);
+  Rng rng(8);
+  std::vector<spectral::PatchVote> votes;
+  for (int k = 0; k < 35; ++k) {
+    spectral::PatchVote v;
+    v.bits.resize(bits);
+    v.sum.resize(bits);
+    for (int b = 0; b < bits; ++b) {
+      const bool good = k < 10;
+      v.bits[b] = good ? payload[b] ^ (rng.uniform() < 0.2) : static_cast<std::uint8_t>(rng.next() >> 63);
+      v.sum[b] = v.bits[b] ? 1.0 : -1.0;
+    }
+    votes.push_back(v);
+  }
+  std::vector<double> tally;
+  const auto decoded = weighted_majority(votes, bits, &tally);
+  EXPECT_EQ(decoded, payload);
+  ASSERT_EQ(tally.size(), static_cast<std::size_t>(bits));
+  for (int b = 0; b < bits; ++b) EXPECT_EQ(tally[b] > 0, payload[b] != 0) << b;
+  // A plain majority of the same votes is wrong somewhere (this draw): the weighting is what recovers it.
+  std::vector<std::uint8_t> plain(bits);
+  for (int b = 0; b < bits; ++b) {
+    int c = 0;
+    for (const auto& v : votes) c += v.bits[b] ? 1 : -1;
+    plain[b] = c > 0;
+  }
+  EXPECT_NE(plain, payload);
+}
+
+}  // namespace
