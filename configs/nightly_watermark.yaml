@@ -1,8 +1,8 @@
 # Nightly regression, part 2 of the suite configs/nightly*.yaml (see nightly.yaml): pipeline `watermark`,
 # embed (umbilics, partition, remesh, spectral basis, height triplets, transfer, rounds) → every attack type
 # → blind detection (the attacked mesh's umbilics, partition, remesh, read, vote), on two small closed meshes
-# of the shared collection. BER moves in steps of 1/64 (one bit of the payload): regress with
-# --absolute-column ber=0.02 lets one bit flip, not two. About 30 s on 2 cores.
+# of the shared collection. BER moves in steps of 1/16 (one bit of the payload): regress with
+# --absolute-column ber=0.02 lets no bit flip (and one of the Cho peer's 64).
 name: nightly_watermark
 seed: 2027
 output: results/nightly/watermark

@@ -30,7 +30,12 @@ engine::PipelineDecl watermark_cho_pipeline() {
   p.name = "watermark_cho";
   p.doc = "peer: Cho-Prost-Jung vertex-norm histogram watermark (method I) under the same attacks";
   for (auto& s : watermark_params())
-    if (s.name == "watermark.key" || s.name == "watermark.payload" || s.name == "watermark.bits") p.parameters.push_back(std::move(s));
+    if (s.name == "watermark.key" || s.name == "watermark.payload" || s.name == "watermark.bits") {
+      // The peer is measured as published and as the issue asks: 64 bits (one histogram bin per bit); the
+      // umbilic scheme's default is 16 (its capacity per patch, stages/watermark/watermark.hpp).
+      if (s.name == "watermark.bits") s.fallback = 64LL;
+      p.parameters.push_back(std::move(s));
+    }
   p.parameters.push_back({"cho.mrms", engine::Kind::number, 0.05, "target MRMS distortion of the embedding, % of the diagonal", 1e-4, 10.0, {}});
   p.parameters.push_back({"cho.iterations", engine::Kind::integer, static_cast<long long>(cho::ChoOptions{}.iterations),
                           "embedding passes about the re-computed centroid", 1.0, 100.0, {}});

@@ -29,10 +29,12 @@
 namespace umbi::watermark {
 
 struct HeightOptions {
-  // First watermarked eigenvector (Fig. 8.16's "force": 20, 50, 90 — the higher, the less visible). The
-  // band is low by default (10–106: 32 triplets, each 16-bit payload bit twice): what the transfer to the original vertices reproduces and the
-  // detector's re-synchronisation shifts least (bench/watermark/study_sync; README "Watermark").
-  int first = 10;
+  // First watermarked eigenvector (Fig. 8.16's "force": 20, 50, 90 — the higher, the less visible). 30 by
+  // default (band 30–126: 32 triplets, each bit of the 16-bit payload twice), measured with bench_watermark on
+  // the 17 closed meshes (blind detection from scratch, no attack): first 10 / 30 / 50 / 90 read the payload on
+  // 8 / 15 / 14 / 10 of them, at MRMS up to 0.21 / 0.065 / 0.034 / 0.038 % of the diagonal. Lower bands cost
+  // more, higher ones the transfer and the coarse meshes reproduce less well.
+  int first = 30;
   int components = 96;    // eigenvectors used from `first` on: ⌊components/3⌋ triplets
   // Cells of the median's relative position t = (Cinter − Cmin)/(Cmax − Cmin) ∈ [0, 1]: the bit is
   // ⌊cells·t⌋ mod 2. Cayre et al.'s rule ("the half of [Cmin, Cmax] that holds Cinter, then the side of its

@@ -8,7 +8,7 @@
 //  * Triplets of the height (height.hpp): the patch's height over its own plane on three consecutive
 //    eigenvectors, because only the surface's shape — not the lattice's in-plane coordinates, which are the
 //    parameterization — survives the transfer to the original vertices and the detector's re-sampling. The
-//    rule is Cayre's on finer cells (HeightOptions::cells), in a low band (10–106) and with a guard window
+//    rule is Cayre's on finer cells (HeightOptions::cells), in a low band (30–126) and with a guard window
 //    that keeps the mark off the seeds and the patch sides.
 //  * Transfer (Fig. 8.13). The chapter projects the original points on the watermarked remeshed surface along
 //    their normals. Taken literally that replaces the mesh by its lattice approximation and flattens every

@@ -113,7 +113,7 @@ Mesh bumpy_patch() {
 // The guarded embedding reads back on its own lattice, does not move the guarded points at all, and leaves
 // the coefficients below the band (the shape, and the rotation's pairs) as they were.
 TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
-  HeightOptions o;  // defaults: band 10–106, 32 cells, guards 0.3 / 0.1
+  HeightOptions o;  // defaults: band 30–126, 32 cells, guards 0.3 / 0.1
   const int bits = 16;
   const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
   const auto layout = height_layout(42, o, bits);
@@ -129,7 +129,9 @@ TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
   const auto w = guard_window(5, o.corner_guard, o.edge_guard);
   double moved = 0;
   for (std::size_t v = 0; v < patch.nv(); ++v) {
-    if (w[v] == 0) EXPECT_EQ(marked[v], patch.V[v]) << v;
+    if (w[v] == 0) {
+      EXPECT_EQ(marked[v], patch.V[v]) << v;
+    }
     moved = std::max(moved, (marked[v] - patch.V[v]).norm());
   }
   EXPECT_GT(moved, 0.0);

@@ -36,7 +36,11 @@ Mesh sphere(int vertices) {
   return synthetic::make_surface(so);
 }
 
-TEST(Transfer, UnchangedLatticeMovesNothing) {
+// Both transfers (least squares, the default, and interpolation at each vertex's uv).
+class Transfer : public ::testing::TestWithParam<watermark::Transfer> {};
+INSTANTIATE_TEST_SUITE_P(Modes, Transfer, ::testing::Values(watermark::Transfer::kLeastSquares, watermark::Transfer::kInterpolate));
+
+TEST_P(Transfer, UnchangedLatticeMovesNothing) {
   const Mesh m = sphere(4000);
   const Topology t = Topology::build(m);
   watermark::WatermarkOptions o;
@@ -44,14 +48,15 @@ TEST(Transfer, UnchangedLatticeMovesNothing) {
   const auto s = watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
   std::vector<std::vector<Vec3>> marked;
   for (const auto& p : s.patches) marked.push_back(p.mesh.V);
-  const auto out = watermark::transfer(m, s, marked, o.level);
+  const auto out = watermark::transfer(m, s, marked, o.level, GetParam());
   ASSERT_EQ(out.size(), m.nv());
   for (std::size_t v = 0; v < m.nv(); ++v) EXPECT_EQ(out[v], m.V[v]) << v;
 }
 
-// A radial lift of every lattice by ε (the sphere's normal direction): the least-squares transfer moves the
-// covered vertices along their normals by ≈ ε (shrunk a little by the ridge term), and never tangentially.
-TEST(Transfer, RadialLiftIsReproducedAlongNormals) {
+// A radial lift of every lattice by ε (the sphere's normal direction): the transfer moves the covered vertices
+// along their normals by ≈ ε (least squares: shrunk a little by the ridge term; interpolation: twice that where
+// two patches' triangles overlap, which a guarded mark avoids by vanishing on the sides), never tangentially.
+TEST_P(Transfer, RadialLiftIsReproducedAlongNormals) {
   const Mesh m = sphere(4000);
   const Topology t = Topology::build(m);
   watermark::WatermarkOptions o;
@@ -63,7 +68,7 @@ TEST(Transfer, RadialLiftIsReproducedAlongNormals) {
     marked.push_back(p.mesh.V);
     for (auto& x : marked.back()) x *= 1 + eps;
   }
-  const auto out = watermark::transfer(m, s, marked, o.level);
+  const auto out = watermark::transfer(m, s, marked, o.level, GetParam());
   std::vector<double> rel;
   for (std::size_t v = 0; v < m.nv(); ++v) {
     const Vec3 d = out[v] - m.V[v];
@@ -114,21 +119,21 @@ std::vector<std::uint8_t>* BlindRoundTrip::payload_ = nullptr;
 watermark::Embedding* BlindRoundTrip::marked_ = nullptr;
 
 // The embedding keeps the mesh's connectivity and vertex count and reports its distortion; the blind
-// detector runs from scratch and returns a payload-sized reading. (Whether it reads the payload back is
-// measured, not asserted, by bench/watermark: see the README — the scheme does not yet survive its own
-// re-synchronisation.)
-TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndReportsItsDistortion) {
+// detector, run from scratch on the marked mesh, reads the payload back exactly (bunny-libigl is one of the
+// 8 of 17 closed meshes where it does today, README "Watermark today"), within the invisibility aim's order.
+TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndTheBlindDetectorReadsThePayload) {
   const auto& e = *marked_;
   EXPECT_EQ(e.mesh.F, original_->F);
   EXPECT_EQ(e.mesh.nv(), original_->nv());
   EXPECT_GT(e.patches, 4);
   EXPECT_GT(e.mrms_percent, 0.0);
+  EXPECT_LT(e.mrms_percent, 0.15);
   EXPECT_GE(e.hausdorff_percent, e.mrms_percent);
   EXPECT_GE(e.max_displacement_percent, 0.9 * e.hausdorff_percent);  // METRO's Hausdorff ≤ the largest move, nearly
   const auto d = watermark::detect(e.mesh, key_, *options_, payload_);
   EXPECT_EQ(d.bits.size(), payload_->size());
-  EXPECT_GE(d.ber, 0.0);
-  EXPECT_LE(d.ber, 1.0);
+  EXPECT_TRUE(d.recovered) << "blind BER " << d.ber << " after " << e.rounds << " rounds";
+  EXPECT_EQ(d.bits, *payload_);
 }
 
 // Vertex and face order do not matter: embedding a reordered copy gives the reordered embedding, bit for bit.
