@@ -120,7 +120,7 @@ watermark::Embedding* BlindRoundTrip::marked_ = nullptr;
 
 // The embedding keeps the mesh's connectivity and vertex count and reports its distortion; the blind
 // detector, run from scratch on the marked mesh, reads the payload back exactly (bunny-libigl is one of the
-// 8 of 17 closed meshes where it does today, README "Watermark today"), within the invisibility aim's order.
+// 15 of 17 closed meshes where it does today, README "Watermark today"), within the invisibility aim's order.
 TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndTheBlindDetectorReadsThePayload) {
   const auto& e = *marked_;
   EXPECT_EQ(e.mesh.F, original_->F);
