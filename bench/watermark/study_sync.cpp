@@ -53,7 +53,6 @@ void compare(const char* what, const spectral::SpectralBasis& b, const watermark
   const std::vector<int> edges = {1, 10, 20, 50, 100, 150, 250, 350, 450};
   std::vector<std::vector<double>> rel(edges.size() - 1);
   int matched = 0, rot = 0, unmapped = 0;
-  double corner_move = 0;
   for (std::size_t k = 0; k < a.patches.size(); ++k) {
     std::array<int, 3> s = a.partition.patches[k].seeds;
     bool ok = true;
@@ -74,7 +73,6 @@ void compare(const char* what, const spectral::SpectralBasis& b, const watermark
       const double ref = ca[k].segment(lo, hi - lo).norm() / std::sqrt(hi - lo);
       for (int i = lo; i < hi; ++i) rel[e].push_back(std::abs(ca[k][i] - cc[j][i]) / ref);
     }
-    (void)corner_move;
   }
   std::printf("%-10s patches %zu → matched %d, lost seed %d, other triangulation %d (rotation changed on %d); median |Δc|/rms(c) per band:", what, a.patches.size(), matched, unmapped,
               static_cast<int>(a.patches.size()) - matched - unmapped, rot);

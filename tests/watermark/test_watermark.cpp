@@ -36,16 +36,22 @@ Mesh sphere(int vertices) {
   return synthetic::make_surface(so);
 }
 
-// Both transfers (least squares, the default, and interpolation at each vertex's uv).
-class Transfer : public ::testing::TestWithParam<watermark::Transfer> {};
-INSTANTIATE_TEST_SUITE_P(Modes, Transfer, ::testing::Values(watermark::Transfer::kLeastSquares, watermark::Transfer::kInterpolate));
-
-TEST_P(Transfer, UnchangedLatticeMovesNothing) {
+// Both transfers (least squares, the default, and interpolation at each vertex's uv), on a 4000-vertex sphere
+// partitioned at level 4 between 12 farthest-point seeds.
+class Transfer : public ::testing::TestWithParam<watermark::Transfer> {
+ protected:
+  void SetUp() override {
+    o.level = 4;
+    s = watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
+  }
   const Mesh m = sphere(4000);
   const Topology t = Topology::build(m);
   watermark::WatermarkOptions o;
-  o.level = 4;
-  const auto s = watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
+  watermark::Synchronized s;
+};
+INSTANTIATE_TEST_SUITE_P(Modes, Transfer, ::testing::Values(watermark::Transfer::kLeastSquares, watermark::Transfer::kInterpolate));
+
+TEST_P(Transfer, UnchangedLatticeMovesNothing) {
   std::vector<std::vector<Vec3>> marked;
   for (const auto& p : s.patches) marked.push_back(p.mesh.V);
   const auto out = watermark::transfer(m, s, marked, o.level, GetParam());
@@ -57,11 +63,6 @@ TEST_P(Transfer, UnchangedLatticeMovesNothing) {
 // along their normals by ≈ ε (least squares: shrunk a little by the ridge term; interpolation: twice that where
 // two patches' triangles overlap, which a guarded mark avoids by vanishing on the sides), never tangentially.
 TEST_P(Transfer, RadialLiftIsReproducedAlongNormals) {
-  const Mesh m = sphere(4000);
-  const Topology t = Topology::build(m);
-  watermark::WatermarkOptions o;
-  o.level = 4;
-  const auto s = watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
   const double eps = 1e-3;
   std::vector<std::vector<Vec3>> marked;
   for (const auto& p : s.patches) {
