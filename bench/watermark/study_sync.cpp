@@ -149,11 +149,8 @@ int main(int argc, char** argv) {
   std::printf("%s: %zu vertices, perturbation %s, vertex rms %.4f %% of the diagonal, level %d\n", argv[1], m0.nv(), pert.c_str(),
               100 * std::sqrt(ms / m0.nv()) / diag, o.level);
   const Topology t0 = Topology::build(m0);
-  auto seeds_of = [&](const Mesh& m) {
-    return umbilics::detect_robust_umbilics(o.sync_smoothing.iterations > 0 ? attacks::smoothing(m, o.sync_smoothing).mesh : m, o.features).selected;
-  };
-  const auto S0 = seeds_of(m0);
-  const auto S1 = seeds_of(m1);
+  const auto S0 = watermark::sync_seeds(m0, o);
+  const auto S1 = watermark::sync_seeds(m1, o);
   // Seed motion: nearest re-detected seed of the same type.
   std::vector<int> map(S0.size(), -1);
   std::vector<double> dist;

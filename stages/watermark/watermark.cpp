@@ -36,11 +36,6 @@ std::vector<umbilics::Umbilic> seeds_to_canonical(const CanonicalMesh& c, std::v
   return seeds;
 }
 
-std::vector<umbilics::Umbilic> features_of(const Mesh& canonical, const WatermarkOptions& o) {
-  if (o.sync_smoothing.iterations > 0)
-    return umbilics::detect_robust_umbilics(attacks::smoothing(canonical, o.sync_smoothing).mesh, o.features).selected;
-  return umbilics::detect_robust_umbilics(canonical, o.features).selected;
-}
 
 // Lattice cell of barycentric lattice point (a, b) ∈ triangle (corners (0,0), (1,0), (0,1)): three lattice
 // indices and their interpolation weights (regular_triangle's row order).
@@ -63,6 +58,12 @@ void lattice_weights(double a, double b, int n, std::array<int, 3>& idx, Vec3& w
 }
 
 }  // namespace
+
+std::vector<umbilics::Umbilic> sync_seeds(const Mesh& canonical, const WatermarkOptions& o) {
+  if (o.sync_smoothing.iterations > 0)
+    return umbilics::detect_robust_umbilics(attacks::smoothing(canonical, o.sync_smoothing).mesh, o.features).selected;
+  return umbilics::detect_robust_umbilics(canonical, o.features).selected;
+}
 
 std::uint64_t key_from_string(const std::string& key) { return hash_string(key); }
 
@@ -163,7 +164,7 @@ Detection detect_with_seeds(const Mesh& m, const std::vector<umbilics::Umbilic>&
 Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o, const std::vector<std::uint8_t>* expected) {
   const CanonicalMesh c = canonical_order(m);
   const Topology t = Topology::build(c.mesh);
-  return read_payload(c.mesh, synchronize(c.mesh, t, features_of(c.mesh, o), o), key, o, expected);
+  return read_payload(c.mesh, synchronize(c.mesh, t, sync_seeds(c.mesh, o), o), key, o, expected);
 }
 
 namespace {
@@ -280,7 +281,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   Mesh cur = c.mesh;
   Embedding e;
   e.payload = payload;
-  Synchronized s = synchronize(cur, t, features_of(cur, o), o);
+  Synchronized s = synchronize(cur, t, sync_seeds(cur, o), o);
   e.seeds = static_cast<int>(s.seeds.size());
   e.patches = static_cast<int>(s.patches.size());
   // Each round re-embeds into the patches the detector finds, which can also overwrite a state it read well
@@ -308,7 +309,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
       for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, s.patches[k].mesh, payload, layout, o.mark);
     });
     cur.V = transfer(cur, s, marked, o.level, o.transfer);
-    s = synchronize(cur, t, features_of(cur, o), o);
+    s = synchronize(cur, t, sync_seeds(cur, o), o);
   }
   // Back to the input's vertex order (connectivity untouched).
   e.mesh = input;

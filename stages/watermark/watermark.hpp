@@ -111,6 +111,9 @@ struct Synchronized {
 };
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds,
                          const WatermarkOptions& o);
+// The detector's seeds of a mesh (in canonical order): the selected umbilics of its smoothed copy
+// (sync_smoothing), with the watermark's feature options.
+std::vector<umbilics::Umbilic> sync_seeds(const Mesh& canonical, const WatermarkOptions& o);
 
 struct PatchResult {
   std::array<int, 3> seeds{};  // corner seeds (indices into Synchronized::seeds)

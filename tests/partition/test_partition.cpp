@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/reorder.hpp"
+#include "../common/shared_data.hpp"
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -54,13 +55,7 @@ Mesh surface(syn::Shape s, int nv) {
   return syn::make_surface(o);
 }
 
-std::string shared(const std::string& name) {
-#ifdef UMBI_TEST_SHARED_DATA
-  const std::string p = std::string(UMBI_TEST_SHARED_DATA) + "/" + name;
-  if (std::filesystem::exists(p)) return p;
-#endif
-  return {};
-}
+std::string shared(const std::string& name) { return umbi::testing::shared_mesh(name); }
 
 // Every face in exactly one patch; counts of non-disk and non-bijective patches.
 struct Check {

@@ -1,4 +1,5 @@
 // Regular remeshing (§8.3.3) of the curved triangles of the geodesic partition (§8.3.2).
+#include "../common/shared_data.hpp"
 #include "attacks/attacks.hpp"
 #include "geodesic/geodesic.hpp"
 #include "mesh/io.hpp"
@@ -24,13 +25,7 @@ namespace geo = umbi::geodesic;
 namespace syn = umbi::synthetic;
 namespace part = umbi::partition;
 
-std::string shared(const std::string& name) {
-#ifdef UMBI_TEST_SHARED_DATA
-  const std::string p = std::string(UMBI_TEST_SHARED_DATA) + "/" + name;
-  if (std::filesystem::exists(p)) return p;
-#endif
-  return {};
-}
+std::string shared(const std::string& name) { return umbi::testing::shared_mesh(name); }
 
 Mesh sphere(int nv) {
   syn::SurfaceOptions o;
