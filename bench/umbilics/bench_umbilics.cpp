@@ -55,6 +55,15 @@ Mesh normal_noise(const Mesh& m, double a, std::uint64_t seed) {
   return out;
 }
 
+// Default options, with the selection knobs being tuned overridable from the environment.
+um::UmbilicsOptions env_options() {
+  um::UmbilicsOptions opt;
+  if (const char* e = std::getenv("UMB_FILTER_STEPS")) opt.filter.steps = std::atoi(e);
+  if (const char* e = std::getenv("UMB_REFINE_EDGES")) opt.select.refine_edges = std::atof(e);
+  if (const char* e = std::getenv("UMB_MATCH")) opt.select.match_percent = std::atof(e);
+  return opt;
+}
+
 void ellipsoids() {
   std::printf("\n== Ellipsoids, real estimator, default options: selected set vs the 4 analytic umbilics ==\n");
   std::printf("%-12s %6s %-9s %6s | %4s %4s %4s | %10s %10s | %7s\n", "axes", "V", "sampling", "noise%", "sel", "wed",
@@ -72,7 +81,7 @@ void ellipsoids() {
           Mesh m = synthetic::make_surface(o);
           if (noise > 0) m = normal_noise(m, noise / 100 * mean_edge_length(m), 7);
           const double t0 = now();
-          const um::UmbilicsResult r = um::detect_robust_umbilics(m, {});
+          const um::UmbilicsResult r = um::detect_robust_umbilics(m, env_options());
           const double sec = now() - t0;
           const std::vector<Vec3> truth = synthetic::ellipsoid_umbilics(axes);
           const double diag = bbox_diagonal(m);
@@ -109,10 +118,7 @@ void ellipsoid_scales(const Vec3& axes, int nv, bool jitter, double noise) {
   const curvature::MultiScaleEstimator est(m, t);
   const double diag = est.diagonal();
   const std::vector<Vec3> truth = synthetic::ellipsoid_umbilics(axes);
-  um::UmbilicsOptions opt;
-  if (const char* e = std::getenv("UMB_FILTER_STEPS")) opt.filter.steps = std::atoi(e);
-  if (const char* e = std::getenv("UMB_REFINE_EDGES")) opt.select.refine_edges = std::atof(e);
-  if (const char* e = std::getenv("UMB_MATCH")) opt.select.match_percent = std::atof(e);
+  const um::UmbilicsOptions opt = env_options();
   std::printf("\n-- ellipsoid (%g,%g,%g) V=%zu %s noise %.1f%%: per scale\n", axes.x(), axes.y(), axes.z(), m.nv(),
               jitter ? "jittered" : "regular", noise);
   std::vector<um::ScaleUmbilics> all;
@@ -193,7 +199,7 @@ void mesh_table(const std::string& path) {
 void repeat(const std::string& path) {
   const Mesh m = load_mesh(path).mesh;
   const double diag = bbox_diagonal(m);
-  const um::UmbilicsOptions opt;
+  const um::UmbilicsOptions opt = env_options();
   const um::UmbilicsResult ref = um::detect_robust_umbilics(m, opt);
   const double match = opt.select.match_percent / 100 * diag;
   std::printf("\n== Repeatability (Fig 8.14) on %s: %zu selected, match distance %.2f %% of diagonal ==\n",

@@ -133,6 +133,9 @@ std::vector<Variant> variants() {
     v.push_back({name, o});
   };
   add("default, no track-down", [](um::SelectOptions& o) { o.track_down = false; });
+  add("default, fit always 6 edges", [](um::SelectOptions& o) { o.refine_noise_edges = 0; });
+  add("default, fit always 10 edges", [](um::SelectOptions& o) { o.refine_edges = 10; });
+  add("default, no fit", [](um::SelectOptions& o) { o.refine_edges = 0; });
   for (double ch : {0.1, 0.5, 1.0, 0.0}) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "default, track chance %.2f", ch);

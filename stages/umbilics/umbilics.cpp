@@ -568,7 +568,8 @@ class PointGrid {
 
 // SelectOptions::refine_edges: the umbilic of a degree-4 height-function fit. Returns false (u unchanged)
 // when the fit is under-determined, Newton fails, or the zero is far or of the other type.
-bool refine_by_jet(const Mesh& m, const Topology& t, const std::vector<Vec3>& normals, double R, Umbilic& u) {
+bool refine_by_jet(const Mesh& m, const Topology& t, const std::vector<Vec3>& normals, double R, Umbilic& u,
+                   double* residual = nullptr) {
   const Face& F0 = m.F[u.triangle];
   const Vec3 n = (m.V[F0[1]] - m.V[F0[0]]).cross(m.V[F0[2]] - m.V[F0[0]]).normalized();
   const Vec3 e1 = any_tangent(n), e2 = n.cross(e1);
@@ -590,6 +591,15 @@ bool refine_by_jet(const Mesh& m, const Topology& t, const std::vector<Vec3>& no
   }
   const Eigen::VectorXd h = M.colPivHouseholderQr().solve(z);
   if (!h.allFinite()) return false;
+  if (residual) {  // RMS of the height residuals, mesh units (the weights divided out)
+    double ss = 0;
+    const Eigen::VectorXd e = M * h - z;
+    for (std::size_t r = 0; r < region.size(); ++r) {
+      const double x = e[r] / M(r, 0);  // M(r, 0) = w·x⁰y⁰ = w
+      ss += x * x;
+    }
+    *residual = R * std::sqrt(ss / static_cast<double>(region.size()));
+  }
   // Derivatives of the fitted height (unit-R coordinates) and the deviator of the symmetrised shape operator
   // I^{-1/2} II I^{-1/2}, whose zero is the umbilic (II = κ I).
   auto deviator = [&](double x, double y) {
@@ -772,8 +782,32 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
     const Topology t = Topology::build(m);
     const std::vector<Vec3> normals = vertex_normals(m);
     const double R = o.refine_edges * mean_edge_length(m);
-    for (Umbilic& u : out)  // a second pass re-centres the fit disc on the first pass's zero
-      if (refine_by_jet(m, t, normals, R, u)) refine_by_jet(m, t, normals, R, u);
+    const double noisy = o.refine_noise_edges * mean_edge_length(m);
+    const double Rn = std::max(o.refine_noisy_edges, o.refine_edges) * mean_edge_length(m);
+    for (Umbilic& u : out) {  // a second pass re-centres the fit disc on the first pass's zero
+      Umbilic v = u;
+      double res = 0;
+      if (refine_by_jet(m, t, normals, R, v, &res)) {
+        if (o.refine_noise_edges > 0 && res > noisy) {
+          // Heights scattered beyond the fit's own bias: noise. Its effect on the zero falls with the number
+          // of vertices fitted, so fit a larger disc from the detected position instead.
+          v = u;
+          if (refine_by_jet(m, t, normals, Rn, v)) refine_by_jet(m, t, normals, Rn, v);
+        } else {
+          refine_by_jet(m, t, normals, R, v);
+        }
+      }
+      u = v;
+    }
+    // The suppression again, on the final positions: two NMS survivors from different scales (more than N
+    // apart there) can be fits of one and the same umbilic (ellipsoid (1.6, 1.2, 1) with 3 % noise: five
+    // selected, two of them 0.2 % apart). The first in rank order stays.
+    std::vector<Umbilic> kept;
+    for (const Umbilic& u : out)
+      if (std::none_of(kept.begin(), kept.end(),
+                       [&](const Umbilic& x) { return (x.position - u.position).squaredNorm() < nms * nms; }))
+        kept.push_back(u);
+    out = std::move(kept);
   }
   return out;
 }

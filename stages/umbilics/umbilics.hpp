@@ -141,6 +141,14 @@ struct SelectOptions {
   // vertices themselves is. 0 = off (keep the detected position). The fit is discarded if its zero falls
   // farther than half the fit radius or has the other type.
   double refine_edges = 6.0;
+  // ... unless the fit's RMS height residual exceeds refine_noise_edges mean edge lengths (mesh noise rather
+  // than the fit's bias: measured on the ellipsoids at 10k vertices, 0.0005–0.0013 edges clean, 0.006–0.007
+  // with 1 % noise along the normals, 0.02 with 3 %); then the fit is redone over refine_noisy_edges. On the
+  // (1.6, 1.2, 1) ellipsoid with 3 % noise the 6-edge fit puts three of the four 1.9–3.8 % off, the 10-edge fit
+  // all within 0.43 %; without noise the 10-edge fit's bias (0.49 % on (3, 2, 1)) exceeds the 6-edge one's
+  // (0.05 %). 0 = always refine_edges.
+  double refine_noise_edges = 0.004;
+  double refine_noisy_edges = 10.0;
   // Before the fit: move each selected point down the scales (decreasing radius, not below the candidates'
   // smallest scale) to the nearest umbilic of the same type within the matching distance, so its position
   // comes from the finest candidate scale that still shows it (large balls drag the zero ∝ r²).

@@ -83,7 +83,11 @@ INSTANTIATE_TEST_SUITE_P(TenK, RealEstimatorEllipsoid,
                          ::testing::Values(Case{{3, 2, 1}, 10000, synthetic::Sampling::regular, 0.0},
                                            Case{{1.6, 1.2, 1}, 10000, synthetic::Sampling::jittered, 0.0},
                                            Case{{3, 2, 1}, 10000, synthetic::Sampling::regular, 1.0},
-                                           Case{{3, 2, 1}, 10000, synthetic::Sampling::regular, 3.0}));
+                                           Case{{3, 2, 1}, 10000, synthetic::Sampling::regular, 3.0},
+                                           // Nearly spheroidal: κmax − κmin is small everywhere, so noise moves
+                                           // the zeros most (the noisy-fit rule of SelectOptions::refine_*).
+                                           Case{{1.6, 1.2, 1}, 10000, synthetic::Sampling::regular, 1.0},
+                                           Case{{1.6, 1.2, 1}, 10000, synthetic::Sampling::regular, 3.0}));
 
 // Same bytes whatever the thread count (scales run in parallel, one slot each).
 TEST(RealEstimator, DeterministicAcrossThreadCounts) {
