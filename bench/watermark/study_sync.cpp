@@ -1,6 +1,8 @@
 // study_sync MESH [perturbation] [level]: how well the detector's synchronisation survives a small change of
 // the surface, measured in the quantity the watermark reads — the height coefficients of each patch.
-//   perturbation: "mark" (the default embedding, one round), or "noise:P" (uniform noise, P % of the diagonal).
+//   perturbation: "mark" (the default embedding, one round), "noise:P" (uniform noise, P % of the diagonal, on
+//   the unmarked mesh), or "mark+TYPE:S" (embed with `rounds`, then attack the marked mesh: noise, smoothing or
+//   quantization; "same seeds" and "blind" then read the payload from the attacked marked mesh).
 // Reports, for the original mesh's seeds (selected umbilics): how far the nearest re-detected seed is; how many
 // patches (seed triples) are found again; and per eigenvector band the coefficient change of the matched
 // patches relative to the band's rms coefficient — separately for the embedder's own seeds re-partitioned on
@@ -88,7 +90,7 @@ void compare(const char* what, const spectral::SpectralBasis& b, const watermark
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P] [level=L first=F components=K strength=S iterations=I guard=G rounds=R]\n");
+    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P|mark+TYPE:S] [level=L first=F components=K strength=S iterations=I guard=G rounds=R]\n");
     return 2;
   }
   const std::string pert = argc > 2 ? argv[2] : "mark";
@@ -120,16 +122,38 @@ int main(int argc, char** argv) {
     else if (k == "edge") o.mark.edge_guard = v;
     else if (k == "ls") o.transfer = v != 0 ? watermark::Transfer::kLeastSquares : watermark::Transfer::kInterpolate;
     else if (k == "refine") o.features.select.refine_edges = v;
+    else if (k == "agree") o.target_agreement = v;
+    else if (k == "step") o.mark.step = v;
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   const Mesh in = load_mesh(argv[1]).mesh;
   const auto c0 = canonical_order(in);
-  const Mesh& m0 = c0.mesh;
+  Mesh m0 = c0.mesh;
   const double diag = bbox_diagonal(m0);
   Mesh m1;
   const std::uint64_t key = 7;
   const auto payload = watermark::default_payload(key, o.payload_bits);
-  if (pert == "mark") {
+  // "mark+TYPE:S": the perturbation is an attack on the marked mesh (noise, smoothing or quantization: the
+  // connectivity stays, so the marked mesh's own seeds can be re-used on the attacked one). The reference
+  // is then the marked mesh: its seeds, lattices and the payload it carries.
+  const bool attacked = pert.rfind("mark+", 0) == 0;
+  if (attacked) {
+    const auto e = watermark::embed(m0, key, payload, o);
+    std::printf("embedded (%d rounds, kept %d): MRMS %.4f %%, blind BER / agreement before each round:", o.rounds, e.rounds, e.mrms_percent);
+    for (std::size_t r = 0; r < e.round_ber.size(); ++r) std::printf(" %.3f/%.2f", e.round_ber[r], e.round_agreement[r]);
+    std::printf("\n");
+    m0 = e.mesh;
+    const std::string at = pert.substr(5);
+    const auto colon = at.find(':');
+    attacks::AttackOptions a;
+    a.type = at.substr(0, colon);
+    a.strength = colon == std::string::npos ? 0.0 : std::atof(at.c_str() + colon + 1);
+    if (a.type != "noise" && a.type != "smoothing" && a.type != "quantization") {
+      std::fprintf(stderr, "mark+TYPE: noise, smoothing or quantization (same connectivity)\n");
+      return 2;
+    }
+    m1 = attacks::apply_attack(m0, a, 11).mesh;
+  } else if (pert == "mark") {
     const auto e = watermark::embed(m0, key, payload, o);
     m1 = e.mesh;
     std::printf("embedded: MRMS %.4f %% Hausdorff %.4f %%; blind BER before each round:", e.mrms_percent, e.hausdorff_percent);
@@ -183,7 +207,7 @@ int main(int argc, char** argv) {
               dist.front(), dist[dist.size() / 4], dist[dist.size() / 2], dist[3 * dist.size() / 4], dist.back());
   const auto b = spectral::basis_for_level(o.level, 0, o.laplacian);
   const auto s0 = watermark::synchronize(m0, t0, S0, o);
-  {
+  if (!attacked) {
     // The spectral step alone (own lattice) and the transfer alone (re-sampled at the very same uv).
     const auto layout = watermark::height_layout(key, o.mark, o.payload_bits);
     const auto bb = spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
@@ -225,6 +249,86 @@ int main(int argc, char** argv) {
                 pb.empty() ? -1 : pb[pb.size() / 2]);
   };
   report("same seeds", s_same);
+  if (attacked) {
+    // Per triplet: does the attack flip what the marked mesh's own lattices (same seeds) read, and how far does
+    // the median move in cells (x = cells·t)? Split by whether the lattice rotation read changed.
+    const auto s_m = watermark::synchronize(m0, t0, S0, o);
+    const auto layout = watermark::height_layout(key, o.mark, o.payload_bits);
+    const auto bb = spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
+    std::map<PatchKey, int> idx;
+    for (std::size_t k = 0; k < s_same.patches.size(); ++k) {
+      auto q = s_same.partition.patches[k].seeds;
+      std::sort(q.begin(), q.end());
+      idx[{q}] = static_cast<int>(k);
+    }
+    int flips = 0, total = 0, rot_changed = 0, matched = 0, wrong_m = 0;
+    for (std::size_t k = 0; k < s_m.patches.size(); ++k) {
+      auto q = s_m.partition.patches[k].seeds;
+      std::sort(q.begin(), q.end());
+      const auto it = idx.find({q});
+      if (it == idx.end()) continue;
+      ++matched;
+      const Mesh& A = s_m.patches[k].mesh;
+      const Mesh& B = s_same.patches[it->second].mesh;
+      const bool rc = watermark::canonical_rotation(*bb, A, o.mark.first) != watermark::canonical_rotation(*bb, B, o.mark.first);
+      rot_changed += rc;
+      const auto ra = watermark::read_heights(*bb, A, layout, o.mark), rb = watermark::read_heights(*bb, B, layout, o.mark);
+      double lat = 0;
+      for (std::size_t v = 0; v < A.nv(); ++v) lat += (A.V[v] - B.V[v]).squaredNorm();
+      int f = 0;
+      for (std::size_t j = 0; j < ra.bits.size(); ++j) {
+        f += ra.bits[j] != rb.bits[j];
+        wrong_m += ra.bits[j] != payload[layout.bit_of[j]];
+      }
+      flips += f;
+      total += static_cast<int>(ra.bits.size());
+      if (std::getenv("STUDY_VERBOSE"))
+        std::printf("  patch %zu: rotation %s, lattice moved rms %.4f %%, %d of %zu triplets flipped\n", k, rc ? "CHANGED" : "same",
+                    100 * std::sqrt(lat / A.nv()) / diag, f, ra.bits.size());
+    }
+    std::printf("same seeds, marked vs attacked lattices: %d patches matched, rotation changed on %d; triplets wrong on the "
+                "marked lattices %d / %d, flipped by the attack %d / %d\n", matched, rot_changed, wrong_m, total, flips, total);
+    // The same partition and maps as on the marked mesh, only the heights re-sampled on the attacked surface (same
+    // connectivity: the lattice points keep their faces and barycentric coordinates): what the attack does to
+    // the coefficients without moving the lattice.
+    {
+      remesh::RemeshOptions ro;
+      ro.level = o.level;
+      ro.hausdorff = false;
+      const auto ra_m = remesh::remesh(m0, s_m.partition, ro), ra_a = remesh::remesh(m1, s_m.partition, ro);
+      int fl = 0, tot = 0;
+      for (std::size_t k = 0; k < ra_m.size(); ++k) {
+        const auto x = watermark::read_heights(*bb, ra_m[k].mesh, layout, o.mark), y = watermark::read_heights(*bb, ra_a[k].mesh, layout, o.mark);
+        for (std::size_t j = 0; j < x.bits.size(); ++j) fl += x.bits[j] != y.bits[j], ++tot;
+      }
+      std::printf("same partition and maps, heights re-sampled on the attacked mesh: flipped %d / %d\n", fl, tot);
+      // Magnitudes, % of the diagonal: band coefficients, triplet ranges, and the attack's change, per band third.
+      std::vector<double> mag[3], rng[3], dch[3];
+      const int T = watermark::height_triplets(o.mark);
+      for (std::size_t k = 0; k < ra_m.size(); ++k) {
+        const auto coef = [&](const Mesh& P) {
+          const auto perm = spectral::rotate_lattice(bb->level, watermark::canonical_rotation(*bb, P, o.mark.first));
+          const auto f = spectral::patch_frame(P, 0);
+          const Vec3 z = f.axes.row(2).transpose();
+          Eigen::VectorXd h(P.nv());
+          for (std::size_t v = 0; v < P.nv(); ++v) h[v] = z.dot(P.V[perm[v]] - f.origin);
+          return Eigen::VectorXd(bb->analysis.middleRows(o.mark.first, 3 * T) * h);
+        };
+        const Eigen::VectorXd a = coef(ra_m[k].mesh), c = coef(ra_a[k].mesh);
+        for (int j = 0; j < T; ++j) {
+          const int g = 3 * j / T;
+          const double lo = std::min({a[3 * j], a[3 * j + 1], a[3 * j + 2]}), hi = std::max({a[3 * j], a[3 * j + 1], a[3 * j + 2]});
+          rng[g].push_back(100 * (hi - lo) / diag);
+          for (int i = 0; i < 3; ++i) mag[g].push_back(100 * std::abs(a[3 * j + i]) / diag), dch[g].push_back(100 * std::abs(c[3 * j + i] - a[3 * j + i]) / diag);
+        }
+      }
+      for (int g = 0; g < 3; ++g) {
+        auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v.empty() ? 0.0 : v[v.size() / 2]; };
+        std::printf("  band third %d: median |c| %.4f %%, triplet range %.4f %%, |dc| from the attack %.4f %% of the diagonal\n", g,
+                    med(mag[g]), med(rng[g]), med(dch[g]));
+      }
+    }
+  }
   const auto s1 = watermark::synchronize(m1, t0, S1, o);
   // Every partition seed (umbilics and the virtual ones) to the nearest of the detector's within 1 %.
   std::vector<int> pmap(s0.partition.seeds.size(), -1);

@@ -20,6 +20,10 @@ std::vector<ParamSpec> watermark_params() {
        "eigenvectors used from watermark.first on (components/3 height triplets)", 3.0, 100000.0, {}},
       {"watermark.cells", Kind::integer, static_cast<long long>(d.mark.cells),
        "cells of the median's relative position in [Cmin, Cmax] (bit = cell parity; 4 = Cayre et al., 2 = median vs mean)", 2.0, 4096.0, {}},
+      {"watermark.step", Kind::number, d.mark.step,
+       "floor of the cell width, times the band's rms coefficient: each triplet uses the largest power of two of cells (2..cells) that wide (0: always `cells`)", 0.0, 10.0, {}},
+      {"watermark.target_agreement", Kind::number, d.target_agreement,
+       "embedding rounds go on until the blind detector reads the payload with this mean patch agreement (0: first exact reading)", 0.0, 1.0, {}},
       {"watermark.strength", Kind::number, d.mark.strength,
        "margin: the median is moved at least strength half-cells inside its cell (1 = the cell's centre)", 1e-6, 1.0, {}},
       {"watermark.corner_guard", Kind::number, d.mark.corner_guard,
@@ -52,6 +56,8 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.mark.cells = static_cast<int>(p.integer("watermark.cells"));
   if (o.mark.cells % 2 != 0) throw std::invalid_argument("watermark.cells must be even");
   o.mark.strength = p.number("watermark.strength");
+  o.mark.step = p.number("watermark.step");
+  o.target_agreement = p.number("watermark.target_agreement");
   o.mark.corner_guard = p.number("watermark.corner_guard");
   o.mark.edge_guard = p.number("watermark.edge_guard");
   o.transfer = p.string("watermark.transfer") == "interpolate" ? watermark::Transfer::kInterpolate : watermark::Transfer::kLeastSquares;

@@ -41,6 +41,25 @@ Triplet sort_triplet(const Eigen::VectorXd& C, int row) {
   return t;
 }
 
+// The cells a triplet's median is read in (HeightOptions::cells and ::step): the median's cell coordinate
+// x = (Cinter − Cmin)/unit and the number of cells.
+struct MedianCells {
+  double x = 0, unit = 1;
+  int cells = 2;
+};
+MedianCells median_cells(const Eigen::VectorXd& C, const Triplet& t, double delta, const HeightOptions& o) {
+  MedianCells m;
+  m.cells = o.step > 0 ? floor_cells(t.range, delta, o.cells) : o.cells;
+  m.unit = t.range / m.cells;
+  m.x = t.range > 0 ? (C[t.order[1]] - t.lo) / m.unit : 0.0;
+  return m;
+}
+
+// HeightOptions::step: the absolute cell width of a patch, step × the band's rms coefficient.
+double band_step(const Eigen::VectorXd& C, const HeightOptions& o) {
+  return o.step > 0 && C.size() > 0 ? o.step * C.norm() / std::sqrt(static_cast<double>(C.size())) : 0.0;
+}
+
 }  // namespace
 
 std::vector<double> guard_window(int level, double corner_guard, double edge_guard) {
@@ -88,6 +107,13 @@ double target_cell(double x, bool bit, int cells, double margin) {
   return best;
 }
 
+// A power of two, so that the count changes only where an attack moves the range across a factor of 2.
+int floor_cells(double range, double floor_width, int cells) {
+  int n = 2;
+  while (2 * n <= cells && 2 * n * floor_width <= range) n *= 2;
+  return n;
+}
+
 int height_triplets(const HeightOptions& o) { return o.components / 3; }
 
 spectral::BitLayout height_layout(std::uint64_t key, const HeightOptions& o, int payload_bits) {
@@ -124,9 +150,11 @@ spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Me
   spectral::TripletReading r;
   r.bits.resize(T);
   r.soft.resize(T);
+  const double delta = band_step(C, o);
   for (int j = 0; j < T; ++j) {
     const Triplet t = sort_triplet(C, 3 * j);
-    const CellReading c = read_cell(t.range > 0 ? o.cells * (C[t.order[1]] - t.lo) / t.range : 0.0, o.cells);
+    const MedianCells mc = median_cells(C, t, delta, o);
+    const CellReading c = read_cell(t.range > 0 ? mc.x : 0.0, mc.cells);
     r.bits[j] = c.bit;
     r.soft[j] = c.soft;
   }
@@ -167,15 +195,16 @@ std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& pa
     const Eigen::VectorXd C = b.analysis.middleRows(layout.first, 3 * T) * heights(cur, perm, f);
     Eigen::VectorXd dC = Eigen::VectorXd::Zero(end);
     bool any = false;
+    const double delta = band_step(C, o);
     for (int j = 0; j < T; ++j) {
       const Triplet t = sort_triplet(C, 3 * j);
       if (!(t.range > 0)) continue;
       const bool bit = payload.at(static_cast<std::size_t>(layout.bit_of[j])) != 0;
-      const double x = o.cells * (C[t.order[1]] - t.lo) / t.range;
+      const MedianCells mc = median_cells(C, t, delta, o);
       // Only a median short of its cell's margin moves; Cmin and Cmax stay (Cayre et al.).
-      const double y = target_cell(x, bit, o.cells, o.strength);
-      if (y != x) {
-        dC[layout.first + t.order[1]] = (y - x) * t.range / o.cells;
+      const double y = target_cell(mc.x, bit, mc.cells, o.strength);
+      if (y != mc.x) {
+        dC[layout.first + t.order[1]] = (y - mc.x) * mc.unit;
         any = true;
       }
     }

@@ -43,6 +43,14 @@ struct HeightOptions {
   // one cell, (Cmax − Cmin)/cells, so the distortion falls as 1/cells while the noise a bit survives falls
   // alike — worth it in the low band, where the triplets' range is the shape's and far above the noise.
   int cells = 32;
+  // Cells no narrower than a floor (> 0): each triplet uses the largest power of two of cells, from 2 up to
+  // `cells`, that are at least `step` × the band's rms coefficient wide. With a fixed count (step = 0) the
+  // cells are (Cmax − Cmin)/cells wide, so a triplet of small range has cells below the noise an attack adds
+  // to the coefficients (Head, band 30–126: ranges 0.2–0.95 % of the diagonal, noise of 0.02 % changes a
+  // coefficient by 0.007–0.009 %, a third of the triplets' half-cells with 32 cells). The floor is relative to
+  // the band (RST changes nothing; a smoothing that damps the band scales floor and ranges alike), and the
+  // count changes only where an attack moves a range across a factor of 2.
+  double step = 0.0;
   // Margin, as a fraction of half a cell: the median is moved (if needed) to at least this far inside its
   // cell from the cell's borders. (0, 1]; 1 = the cell's centre.
   double strength = 1.0;
@@ -72,6 +80,11 @@ struct CellReading {
 CellReading read_cell(double x, int cells);
 // The nearest cell coordinate to x that reads `bit` at least `margin` half cells inside its cell.
 double target_cell(double x, bool bit, int cells, double margin);
+
+// HeightOptions::step: the cell count of a triplet of range Cmax − Cmin = `range` when the floor of the cell
+// width is `floor_width` (> 0): the largest power of two from 2 to `cells` with range/count ≥ floor_width
+// (2 when even two cells are narrower).
+int floor_cells(double range, double floor_width, int cells);
 
 int height_triplets(const HeightOptions& o);
 // The bit layout of the height triplets (spectral::bit_layout over ⌊components/3⌋ triplets).

@@ -287,19 +287,22 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   // Each round re-embeds into the patches the detector finds, which can also overwrite a state it read well
   // (the seeds move again): the marked state the blind detector reads best (lowest BER, earliest on ties —
   // the least distortion) is kept.
+  // Ranked by BER, then (among equal BER) by agreement: the margin left for an attack.
   std::vector<Vec3> best_V;
-  double best_ber = 2;
+  double best_ber = 2, best_agreement = -1;
   for (int round = 0;; ++round) {
     const Detection d = read_payload(cur, s, key, o, &payload);
     e.round_ber.push_back(d.ber);
-    if (round > 0 && d.ber < best_ber) {
+    e.round_agreement.push_back(d.agreement);
+    if (round > 0 && (d.ber < best_ber || (d.ber == best_ber && d.agreement > best_agreement))) {
       best_ber = d.ber;
+      best_agreement = d.agreement;
       best_V = cur.V;
       e.check = d;
       e.rounds = round;
     }
-    // Stop once the blind detector reads the payload from a marked mesh.
-    if ((round > 0 && d.recovered) || round == o.rounds) {
+    // Stop once the blind detector reads the payload from a marked mesh (with the agreement asked for).
+    if ((round > 0 && d.recovered && d.agreement >= o.target_agreement) || round == o.rounds) {
       cur.V = best_V;
       break;
     }

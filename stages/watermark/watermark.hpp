@@ -95,6 +95,10 @@ struct WatermarkOptions {
   // the transfer reproduces badly: a third of the triplets wrong on Head even at the embedder's own uv).
   int payload_bits = 16;
   int rounds = 6;                         // embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion)
+  // The rounds stop once the blind detector reads the payload and its mean patch agreement reaches this
+  // (0: at the first exact reading). Agreement is the margin an attack has to eat: a state read exactly with
+  // agreement 0.4 (a third of the triplets wrong) falls to the first small perturbation.
+  double target_agreement = 0.0;
   // Least squares: at the embedder's own uv 10 % of the triplets are read wrong on Head, against 16 % with
   // the interpolation (the mesh is not much finer than the lattice: 312 vertices a patch for 561 points).
   Transfer transfer = Transfer::kLeastSquares;
@@ -159,6 +163,7 @@ struct Embedding {
   std::vector<std::uint8_t> payload;
   int rounds = 0;                   // embedding rounds of the state returned (the best-read one)
   std::vector<double> round_ber;    // blind detector's BER before each re-embedding round and at the end
+  std::vector<double> round_agreement;  // and its mean patch agreement
   // The blind detector's reading after the last round: umbilics, partition and remesh re-run from scratch on
   // the marked mesh (in the canonical order of the unmarked input; detect(mesh) re-sorts the moved vertices,
   // which can only change rounding).

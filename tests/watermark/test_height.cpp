@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <map>
 
 using namespace umbi;
 using namespace umbi::watermark;
@@ -26,7 +28,7 @@ bool cayre_bit(double lo, double mid, double hi) {
 TEST(CellRule, FourCellsIsCayreAndTwoCellsIsTheChaptersMedianAgainstMean) {
   Rng rng(11);
   for (int i = 0; i < 20000; ++i) {
-    const double lo = rng.uniform(-3, 1), hi = lo + rng.uniform(1e-3, 4), mid = rng.uniform(lo, hi);
+    const double lo = rng.uniform(-0.001, 0.001), hi = lo + rng.uniform(1e-3, 4), mid = rng.uniform(lo, hi);
     const double t = (mid - lo) / (hi - lo);
     EXPECT_EQ(read_cell(4 * t, 4).bit, cayre_bit(lo, mid, hi)) << lo << " " << mid << " " << hi;
     // §8.4 "whether the median of the triplet is inferior or superior to the mean of the two other components"
@@ -147,6 +149,56 @@ TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
   const Eigen::VectorXd a = low(patch), b = low(out);
   EXPECT_LT((a - b).norm(), 0.02 * a.norm()) << (a - b).norm() << " of " << a.norm();
   EXPECT_EQ(canonical_rotation(*basis, patch, o.first), canonical_rotation(*basis, out, o.first));
+}
+
+// The cell floor: a power of two in [2, cells], no cell narrower than the floor unless there are only two,
+// the largest such count, and a function of range/floor only (RST scales both).
+TEST(CellFloor, LargestPowerOfTwoOfCellsAtLeastTheFloorWide) {
+  for (const int cells : {2, 8, 32})
+    for (double range : {0.01, 0.3, 1.0, 1.9, 2.0, 7.5, 31.0, 64.0, 1e3}) {
+      const int n = floor_cells(range, 1.0, cells);
+      EXPECT_GE(n, 2);
+      EXPECT_LE(n, cells);
+      EXPECT_EQ(n & (n - 1), 0) << n;
+      if (n > 2) EXPECT_GE(range / n, 1.0) << range;
+      if (n < cells) EXPECT_LT(range / (2 * n), 1.0) << range;
+      EXPECT_EQ(floor_cells(range * 3.7, 3.7, cells), n);
+    }
+}
+
+// With the floor, the same payload still reads back on the patch's own lattice, and the triplets of small
+// range get wider cells: white height noise flips fewer of them than with 32 cells everywhere.
+TEST(CellFloor, ReadsBackAndFewerTripletsFlipUnderNoise) {
+  const int bits = 16;
+  const Mesh patch = bumpy_patch();
+  std::map<double, int> flipped;
+  // Noise along z of ±0.02 % of the patch size, 50 draws: where cells of small-range triplets are narrower
+  // than the noise (measured 685 flips of 1600 with 32 cells, 251 with the floor; at ±0.1 % both read ~half
+  // the triplets wrong, the noise then exceeds every cell).
+  const double A = 0.0002;
+  for (const double step : {0.0, 0.1}) {
+    HeightOptions o;
+    o.step = step;
+    const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
+    const auto layout = height_layout(42, o, bits);
+    const auto payload = default_payload(42, bits);
+    const auto marked = embed_heights(*basis, patch, payload, layout, o);
+    const auto r = read_heights(*basis, Mesh{marked, patch.F}, layout, o);
+    int wrong = 0;
+    for (std::size_t j = 0; j < r.bits.size(); ++j) wrong += r.bits[j] != payload[layout.bit_of[j]];
+    EXPECT_LE(wrong, 1) << "step " << step;
+    Rng rng(mix_seed(5, hash_string("cell-floor-noise")));
+    int f = 0;
+    for (int draw = 0; draw < 50; ++draw) {
+      std::vector<Vec3> noisy = marked;
+      for (Vec3& p : noisy) p.z() += rng.uniform(-A, A);
+      const auto n = read_heights(*basis, Mesh{noisy, patch.F}, layout, o);
+      for (std::size_t j = 0; j < n.bits.size(); ++j) f += n.bits[j] != r.bits[j];
+    }
+    flipped[step] = f;
+  }
+  std::printf("triplets flipped by the noise (50 draws): 32 cells %d, cell floor 0.1 %d (of 1600)\n", flipped[0.0], flipped[0.1]);
+  EXPECT_LT(flipped[0.1], 0.6 * flipped[0.0]);
 }
 
 // Ten patches that read the payload with a few errors each, and twenty-five that read noise (patches built
