@@ -5,7 +5,7 @@
 // triangles) cover both halves of eq. 8.4 in a single traversal. A node entirely inside the ball adds its sums,
 // one entirely outside is skipped, and only the triangles and edges actually cut by the sphere are clipped.
 // The hierarchy does not depend on the radius, so it is built once and serves every scale (§8.2.4). Vertices
-// are taken in Morton order, in clusters of kClusterSize that share the upper levels of the traversal.
+// are taken in compact clusters of kClusterSize (median splits) that share the upper levels of the traversal.
 //
 // Measured on bunny00 (one thread, process CPU, perf): 14.1 s for all 15 scales before the three changes
 // below, 10.0 s after, 2/3 of it in the 8–32 % scales. Over the 15 scales ~67M (vertex, triangle) pairs are
@@ -15,6 +15,23 @@
 // libm's atan2 (arc_atan2, 11 % of the samples before); (3) the per-vertex pass leaf-major over clusters of
 // 16 (each leaf's triangles are reused from cache by the whole cluster), −10–15 %; clusters of 32 are slower.
 // Earlier, with vertex-major loops: leaves of 2 or 8 and clusters of 1/4/16 were neutral (±5 %).
+//
+// Second round (horse, 48.5k vertices, the whole umbilics stage ~0.65× its earlier time, bench_curvature on
+// bunny00 ~0.6×; measured against the previous version in alternation on a loaded machine, process CPU):
+// (4) the leaf box test of a cluster's vertices two at a time in SSE2 lanes (D2 below), −12 % at 16 %;
+// (5) cut_triangle_far, the clip of a triangle cut by a sphere wider than itself from its corners' distances,
+// without projection or arc tangent: the general clip and its atan2 were 50 % of the 16 % scale, −20–25 %;
+// it is exact like the general clip but rounds differently, so the tensors moved by ≤ 1.2e-13 relative
+// (every per-scale count and the selected umbilics of bunny00 and horse unchanged); (6) leaves of ≤ 8
+// triangles (5–6 after the median splits, 2–3 before): −8 % now that the leaf test is cheap; (7) each leaf's
+// distinct corners stored once, so a vertex computes a corner distance once per leaf, not once per triangle,
+// and an exact all-inside / all-outside test per leaf from them, −1–5 %; (8) compact clusters (median splits
+// instead of runs of the Morton curve), −4 %; (9) the per-face set-up in parallel and permuted in place.
+// Tried and dropped: clusters of 8 or 32 (±3 %), leaves of ~12 (+5 %), both crossings' roots in one SSE2
+// register (no gain), branch-free weights for the inside triangles (+7 %), AVX2 (−3 %, not worth a second
+// code path). What remains at 16 %: ~40 % cut_triangle_far (675 cut triangles per vertex, each needing two
+// roots and the segment: three square roots and three divisions), ~15 % leaf tests, ~30 % the per-triangle
+// classification of the ambiguous leaves, the rest traversal and sums.
 #include "curvature/curvature.hpp"
 
 #include <tbb/blocked_range.h>
@@ -22,8 +39,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <cmath>
 #include <numeric>
@@ -236,7 +255,14 @@ struct TriData {
   Sym edge[3]{};       // full β|e| ē ēᵀ of the owned edge opposite corner k (zero when not owned)
 };
 
-constexpr int kLeafSize = 4;
+// Two doubles in one SSE2 register (GCC/Clang vector extension): lane-wise IEEE operations, so each lane
+// rounds exactly like the scalar code it replaces.
+typedef double D2 __attribute__((vector_size(16)));
+// std::max(a, b) lane by lane, with the same operand order (b when a < b, else a).
+inline D2 vmax(D2 a, D2 b) { return a < b ? b : a; }
+inline D2 vmin(D2 a, D2 b) { return b < a ? b : a; }
+
+constexpr int kLeafSize = 8;
 constexpr std::size_t kClusterSize = 16;  // vertices sharing one traversal (see at_radius)
 
 #ifdef UMBI_CURV_STATS
@@ -294,7 +320,12 @@ inline double cut_triangle_area(const TriCorners& tc, const TriData& td, const V
       continue;
     }
     const Vec3 d = w - u;
-    const double A = d.squaredNorm(), B = u.dot(d), C = u.squaredNorm() - rho2;
+    const double A = d.squaredNorm(), B = u.dot(d);
+    // Both ends outside: the chord [t0, t1] lies inside the edge only if t0 = (−B − s)/A > 0 and
+    // t1 = (−B + s)/A < 1, impossible (rounding being monotone) when B ≥ 0 or −B ≥ A; such edges, the
+    // common case beside a large sphere, skip the square root and the divisions.
+    if (!in[k] && !in[(k + 1) % 3] && (B >= 0 || -B >= A)) continue;
+    const double C = u.squaredNorm() - rho2;
     const double disc = B * B - A * C;
     if (in[k] != in[(k + 1) % 3]) {
       // Exactly one crossing (convexity of the disk).
@@ -354,20 +385,78 @@ inline double cut_triangle_area(const TriCorners& tc, const TriData& td, const V
   return std::clamp(0.5 * twice, 0.0, td.area);
 }
 
-// Morton code of a point in the unit cube (21 bits per axis).
-inline std::uint64_t morton(const Vec3& u) {
-  auto spread = [](std::uint64_t x) {
-    x &= 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffull;
-    x = (x | x << 16) & 0x1f0000ff0000ffull;
-    x = (x | x << 8) & 0x100f00f00f00f00full;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-    x = (x | x << 2) & 0x1249249249249249ull;
-    return x;
+// The same area and edge fractions for the common case at large radii, from quantities the caller already
+// has (d[k] = p_k − c, q[k] = |d[k]|², hence the corners' side of the sphere): one or two corners inside, the
+// disk that the ball cuts in the triangle's plane wider than the triangle (ρ > diameter), and no edge with
+// both ends outside dipping into the ball. Returns false otherwise (the caller then runs cut_triangle_area).
+// Let m be the corner alone on its side of the sphere and x_a = p_m + t_a(p_{m+1} − p_m), x_b = p_m +
+// t_b(p_{m+2} − p_m) the two crossings (roots of the 3D segment–sphere equation, the same points as the
+// planar segment–circle ones). The corner triangle (p_m, x_a, x_b) has area t_a t_b |T|, and ball ∩ triangle
+// is the polygon inside (that corner triangle if p_m is inside, the rest of T otherwise) plus the circular
+// segment between the chord x_a x_b and the arc. That arc is the minor one: ρ > diameter with a corner outside
+// puts the disk centre outside T, hence outside the convex region, which the hull of a major arc would
+// contain. With s = |x_a − x_b|/(2ρ) = sin(θ/2) < 1/2, the segment is ρ²(asin s − s√(1 − s²)) =
+// ρ² s³ Σ_n c_n s^{2n}, c_n = 2·C(2n, n)/(4ⁿ(2n + 3)) = 2/3, 1/5, 3/28, …: 4 terms for s² ≤ 2⁻¹², 9 for
+// s² ≤ 2⁻⁶ (truncation below 1e-16 of the segment), the closed form beyond (at most two digits lost to
+// cancellation, of a term that is itself a small part of the area). No projection onto the plane, no cross
+// product, no arc tangent. Checked against cut_triangle_area on random configurations (a throw-away harness,
+// 2·10⁶ draws): the differences stay within what perturbing the centre by one ulp changes in
+// cut_triangle_area itself; the estimator tests and bench_curvature compare the whole with the naive sum.
+inline bool cut_triangle_far(const TriCorners& tc, const TriData& td, const Vec3 d[3], const double q[3], double r2,
+                             double frac[3], double& area) {
+  const double h = td.n.dot(d[0]);  // distance from the centre to the triangle's plane (up to sign)
+  const double rho2 = r2 - h * h;   // squared radius of the disk the ball cuts in that plane
+  if (!(rho2 > 3 * tc.gap)) return false;  // 3·gap ≥ (longest edge)² = diameter²: ρ > diameter
+  const int mask = (q[0] <= r2 ? 1 : 0) | (q[1] <= r2 ? 2 : 0) | (q[2] <= r2 ? 4 : 0);
+  if (mask == 0 || mask == 7) return false;  // no corner inside (the disk may still cross an edge), or all
+  const bool apex_in = mask == 1 || mask == 2 || mask == 4;  // the lone corner is inside (else outside)
+  const int lone = apex_in ? mask : 7 & ~mask;
+  const int m = lone == 1 ? 0 : lone == 2 ? 1 : 2;
+  const int k1 = m == 2 ? 0 : m + 1, k2 = m == 0 ? 2 : m - 1;
+  const Vec3& pm = tc.p[m];
+  const Vec3 ea = tc.p[k1] - pm, eb = tc.p[k2] - pm;
+  if (apex_in) {
+    // The opposite edge has both ends outside: it must not dip into the ball (closest point inside the edge and
+    // nearer than r, with a relative margin so that rounding cannot hide a dip from the general clip).
+    const Vec3 e = tc.p[k2] - tc.p[k1];
+    const double A = e.squaredNorm(), B = d[k1].dot(e);
+    if (B < 0 && -B < A && B * B - A * (q[k1] - r2) > -1e-12 * (B * B)) return false;
+  }
+  // Root of |d_m + t e|² = r² in [0, 1] along each edge from p_m (one end inside, one outside): the larger root
+  // when p_m is inside, the smaller one when it is outside, each in the form that does not cancel (product of
+  // the roots C/A).
+  const double C = q[m] - r2;
+  auto root = [&](const Vec3& e) {
+    const double A = e.squaredNorm(), B = d[m].dot(e);
+    const double sq = std::sqrt(std::max(0.0, B * B - A * C));
+    // Numerator and denominator chosen first, then one division. C > 0 and B < 0 when p_m is outside (a root
+    // lies in (0, 1]).
+    const bool stable = apex_in && B >= 0;
+    const double num = stable ? -C : apex_in ? sq - B : C;
+    const double den = stable ? B + sq : apex_in ? A : sq - B;
+    return den > 0 ? std::clamp(num / den, 0.0, 1.0) : 0.0;
   };
-  std::uint64_t c[3];
-  for (int i = 0; i < 3; ++i) c[i] = static_cast<std::uint64_t>(std::clamp(u[i], 0.0, 1.0) * 2097151.0);
-  return spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2;
+  const double ta = root(ea), tb = root(eb);
+  const double corner = ta * tb;  // corner triangle / |T|
+  // Edge j runs from corner j to corner j + 1: edge m is p_m → p_k1, edge k2 is p_k2 → p_m, edge k1 the opposite.
+  frac[m] = apex_in ? ta : 1.0 - ta;
+  frac[k2] = apex_in ? tb : 1.0 - tb;
+  frac[k1] = apex_in ? 0.0 : 1.0;
+  const double chord2 = (ta * ea - tb * eb).squaredNorm();
+  const double u = chord2 / (4 * rho2);  // s²
+  double segment;
+  if (u <= 0x1p-12) {
+    segment = rho2 * u * std::sqrt(u) * (2.0 / 3 + u * (1.0 / 5 + u * (3.0 / 28 + u * (5.0 / 72))));
+  } else if (u <= 0x1p-6) {
+    segment = rho2 * u * std::sqrt(u) *
+              (2.0 / 3 + u * (1.0 / 5 + u * (3.0 / 28 + u * (5.0 / 72 + u * (35.0 / 704 + u * (63.0 / 1664 +
+               u * (77.0 / 2560 + u * (429.0 / 17408 + u * (6435.0 / 311296)))))))));
+  } else {  // s > 1/8: the closed form, which loses at most two digits to cancellation here
+    const double sn = std::sqrt(u);
+    segment = rho2 * (std::asin(sn) - sn * std::sqrt(1.0 - u));
+  }
+  area = std::clamp((apex_in ? corner : 1.0 - corner) * td.area + segment, 0.0, td.area);
+  return true;
 }
 
 }  // namespace
@@ -376,17 +465,26 @@ struct MultiScaleEstimator::Impl {
   std::vector<Vec3> V;
   std::vector<Vec3> nref;
   std::vector<char> referenced;
-  std::vector<int> order;  // vertices in Morton order: consecutive balls reuse the cache
+  std::vector<int> order;  // referenced vertices, cluster by cluster (see the constructor)
   std::vector<NodeBox> boxes;
   std::vector<NodeSums> sums;
   std::vector<TriCorners> corners;  // in hierarchy order
   std::vector<TriData> data;
+  // Per leaf (indexed by node id): its distinct corners, in structure-of-arrays blocks padded to an even count
+  // (by repeating the last corner), and the largest TriCorners::gap of its triangles; per triangle (hierarchy
+  // order) the indices of its corners in its leaf's block. One vertex tests a leaf's corners once instead of
+  // once per triangle they belong to (a corner is shared by ~3 of a leaf's triangles).
+  std::vector<int> leaf_vfirst, leaf_vcount;
+  std::vector<double> leaf_gap;
+  std::vector<double> lvx, lvy, lvz;
+  std::vector<std::array<std::uint8_t, 3>> tri_local;
   double diag = 0;
 
-  void build_hierarchy(std::vector<TriCorners>& tc, std::vector<TriData>& td);
+  void build_hierarchy(std::vector<TriCorners>& tc, std::vector<TriData>& td, std::vector<std::array<int, 3>>& tv);
 };
 
-void MultiScaleEstimator::Impl::build_hierarchy(std::vector<TriCorners>& tc, std::vector<TriData>& td) {
+void MultiScaleEstimator::Impl::build_hierarchy(std::vector<TriCorners>& tc, std::vector<TriData>& td,
+                                                 std::vector<std::array<int, 3>>& tv) {
   const int n = static_cast<int>(tc.size());
   std::vector<int> ord(n);
   std::iota(ord.begin(), ord.end(), 0);
@@ -437,11 +535,55 @@ void MultiScaleEstimator::Impl::build_hierarchy(std::vector<TriCorners>& tc, std
     stack.push_back({left, j.begin, mid});
   }
   // Triangles in leaf order; sums bottom-up (children have larger indices than their parent).
-  corners.resize(n);
-  data.resize(n);
-  for (int i = 0; i < n; ++i) {
-    corners[i] = tc[ord[i]];
-    data[i] = td[ord[i]];
+  // Permuted in place (x'[i] = x[ord[i]], cycle by cycle): no second copy of the largest arrays to allocate.
+  auto permute = [&](auto& x) {
+    std::vector<char> done(n, 0);
+    for (int i = 0; i < n; ++i) {
+      if (done[i]) continue;
+      auto tmp = x[i];
+      int j = i;
+      while (true) {
+        done[j] = 1;
+        const int k = ord[j];
+        if (k == i) {
+          x[j] = tmp;
+          break;
+        }
+        x[j] = x[k];
+        j = k;
+      }
+    }
+  };
+  permute(tc);
+  permute(td);
+  corners = std::move(tc);
+  data = std::move(td);
+  // Leaf corner blocks.
+  leaf_vfirst.assign(boxes.size(), 0);
+  leaf_vcount.assign(boxes.size(), 0);
+  leaf_gap.assign(boxes.size(), 0.0);
+  tri_local.resize(n);
+  for (std::size_t id = 0; id < boxes.size(); ++id) {
+    const NodeBox& nb = boxes[id];
+    if (nb.count == 0) continue;
+    std::vector<int> ids;  // distinct vertex ids of the leaf, in order of first appearance
+    for (int i = nb.first; i < nb.first + nb.count; ++i) {
+      leaf_gap[id] = std::max(leaf_gap[id], corners[i].gap);
+      for (int k = 0; k < 3; ++k) {
+        const int v = tv[ord[i]][k];
+        auto it = std::find(ids.begin(), ids.end(), v);
+        if (it == ids.end()) it = ids.insert(ids.end(), v);
+        tri_local[i][k] = static_cast<std::uint8_t>(it - ids.begin());
+      }
+    }
+    leaf_vfirst[id] = static_cast<int>(lvx.size());
+    if (ids.size() % 2) ids.push_back(ids.back());
+    leaf_vcount[id] = static_cast<int>(ids.size());
+    for (const int v : ids) {
+      lvx.push_back(V[v].x());
+      lvy.push_back(V[v].y());
+      lvz.push_back(V[v].z());
+    }
   }
   sums.assign(boxes.size(), NodeSums{});
   for (int id = static_cast<int>(boxes.size()) - 1; id >= 0; --id) {
@@ -474,47 +616,70 @@ MultiScaleEstimator::MultiScaleEstimator(const Mesh& m, const Topology& t) : imp
     Impl& I = *impl_;
     I.V = m.V;
     I.nref = vertex_normals(m);
-    const BBox bb = bounding_box(m);
     // Scales are % of the principal-axes box diagonal (mesh.hpp): the same after a rotation (RST attack).
     I.diag = principal_diagonal(m);
     I.referenced.assign(m.nv(), 0);
     for (const auto& f : m.F)
       for (int k = 0; k < 3; ++k) I.referenced[f[k]] = 1;
     {
-      std::vector<std::pair<std::uint64_t, int>> key;
-      const Vec3 ext = (bb.hi - bb.lo).cwiseMax(Vec3::Constant(1e-300));
       for (std::size_t v = 0; v < m.nv(); ++v)
-        if (I.referenced[v]) key.emplace_back(morton((m.V[v] - bb.lo).cwiseQuotient(ext)), static_cast<int>(v));
-      std::sort(key.begin(), key.end());
-      for (const auto& k : key) I.order.push_back(k.second);
+        if (I.referenced[v]) I.order.push_back(static_cast<int>(v));
+      // Clusters: recursive median splits along the longest axis of each range's box, at multiples of
+      // kClusterSize, so that every run of kClusterSize consecutive vertices is a compact cluster (the cluster
+      // radius widens the band of leaves each of its vertices examines; runs of the Morton curve used before
+      // straddle its jumps, −4 % on the whole stage). Depth-first order keeps consecutive clusters close. The
+      // split sets are a function of the coordinates (ties broken by vertex index), so the clusters are too.
+      std::vector<std::pair<std::size_t, std::size_t>> todo{{0, I.order.size()}};
+      while (!todo.empty()) {
+        const auto [b, e] = todo.back();
+        todo.pop_back();
+        if (e - b <= kClusterSize) continue;
+        Vec3 lo = m.V[I.order[b]], hi = lo;
+        for (std::size_t q = b; q < e; ++q) {
+          lo = lo.cwiseMin(m.V[I.order[q]]);
+          hi = hi.cwiseMax(m.V[I.order[q]]);
+        }
+        int axis = 0;
+        (hi - lo).maxCoeff(&axis);
+        const std::size_t k = (e - b + kClusterSize - 1) / kClusterSize, mid = b + k / 2 * kClusterSize;
+        std::nth_element(I.order.begin() + b, I.order.begin() + mid, I.order.begin() + e, [&](int x, int y) {
+          return m.V[x][axis] < m.V[y][axis] || (m.V[x][axis] == m.V[y][axis] && x < y);
+        });
+        todo.push_back({mid, e});
+        todo.push_back({b, mid});
+      }
     }
     std::vector<TriCorners> tc(m.nf());
     std::vector<TriData> td(m.nf());
-    for (std::size_t f = 0; f < m.nf(); ++f) {
-      for (int k = 0; k < 3; ++k) tc[f].p[k] = m.V[m.F[f][k]];
-      tc[f].gap = std::max({(tc[f].p[0] - tc[f].p[1]).squaredNorm(), (tc[f].p[1] - tc[f].p[2]).squaredNorm(),
-                            (tc[f].p[2] - tc[f].p[0]).squaredNorm()}) / 3.0 * (1 + 1e-9);
-      const Vec3 cr = (tc[f].p[1] - tc[f].p[0]).cross(tc[f].p[2] - tc[f].p[0]);
-      const double l = cr.norm();
-      td[f].area = 0.5 * l;
-      td[f].n = l > 0 ? Vec3(cr / l) : Vec3::Zero();
-    }
-    // Each interior edge with β ≠ 0 is owned by its first face; boundary edges contribute nothing (β = 0).
-    for (std::size_t e = 0; e < t.num_edges(); ++e) {
-      if (t.is_boundary_edge(e)) continue;
-      const double beta = signed_dihedral_angle(m, t, e);
-      if (beta == 0.0) continue;
-      const int f = t.edge_faces[e][0];
-      int k = 0;
-      while (k < 3 && t.face_edges[f][k] != static_cast<int>(e)) ++k;
-      if (k == 3) continue;  // cannot happen: edge_faces and face_edges come from the same half-edges
-      td[f].edge[k] = to_sym(edge_tensor(m.V[t.edges[e][0]], m.V[t.edges[e][1]], beta));
-      td[f].owned |= 1u << k;
-    }
-    for (auto& d : td)
-      for (int k = 0; k < 3; ++k)
-        if (d.owned & (1u << k)) add(d.edges_sum, d.edge[k]);
-    if (!tc.empty()) I.build_hierarchy(tc, td);
+    std::vector<std::array<int, 3>> tv(m.nf());
+    // Per face, in parallel (each face writes only its own entries): corners, gap, area, normal, and the edges
+    // it owns. Each interior edge with β ≠ 0 is owned by its first face (edge_faces[e][0]); boundary edges
+    // contribute nothing (β = 0).
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.nf(), 1024), [&](const tbb::blocked_range<std::size_t>& rg) {
+      for (std::size_t f = rg.begin(); f != rg.end(); ++f) {
+        for (int k = 0; k < 3; ++k) tc[f].p[k] = m.V[m.F[f][k]];
+        for (int k = 0; k < 3; ++k) tv[f][k] = m.F[f][k];
+        tc[f].gap = std::max({(tc[f].p[0] - tc[f].p[1]).squaredNorm(), (tc[f].p[1] - tc[f].p[2]).squaredNorm(),
+                              (tc[f].p[2] - tc[f].p[0]).squaredNorm()}) / 3.0 * (1 + 1e-9);
+        const Vec3 cr = (tc[f].p[1] - tc[f].p[0]).cross(tc[f].p[2] - tc[f].p[0]);
+        const double l = cr.norm();
+        TriData& d = td[f];
+        d.area = 0.5 * l;
+        d.n = l > 0 ? Vec3(cr / l) : Vec3::Zero();
+        for (int k = 0; k < 3; ++k) {
+          const int e = t.face_edges[f][k];
+          if (t.is_boundary_edge(e) || t.edge_faces[e][0] != static_cast<int>(f)) continue;
+          if ((k > 0 && t.face_edges[f][0] == e) || (k > 1 && t.face_edges[f][1] == e)) continue;  // first slot only
+          const double beta = signed_dihedral_angle(m, t, e);
+          if (beta == 0.0) continue;
+          d.edge[k] = to_sym(edge_tensor(m.V[t.edges[e][0]], m.V[t.edges[e][1]], beta));
+          d.owned |= 1u << k;
+        }
+        for (int k = 0; k < 3; ++k)
+          if (d.owned & (1u << k)) add(d.edges_sum, d.edge[k]);
+      }
+    });
+    if (!tc.empty()) I.build_hierarchy(tc, td, tv);
   } catch (...) {
     delete impl_;
     throw;
@@ -537,7 +702,7 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
   const double r2 = radius * radius;
   const std::size_t nvert = I.order.size();
   const std::size_t nclusters = (nvert + kClusterSize - 1) / kClusterSize;
-  // Clusters of kClusterSize consecutive vertices in Morton order share one traversal of the hierarchy
+  // Clusters of kClusterSize consecutive vertices of `order` share one traversal of the hierarchy
   // (dual-tree): a node inside the balls of all of them (farthest point from the cluster centre + cluster
   // radius ≤ r) adds its sums once for the cluster, a node outside all of them is skipped once, and only the
   // leaves in between are examined per vertex. The clusters are fixed by the mesh and each vertex sums in a
@@ -595,7 +760,9 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
       }
       // Per vertex: the ambiguous leaves, leaf-major (each leaf's triangles stay in cache for the whole
       // cluster; the band of leaves of one cluster is megabytes at the large radii). Each vertex still adds
-      // its leaves in the same order, so the sums are those of a vertex-major loop, bit for bit.
+      // its leaves in the same order, so the sums are those of a vertex-major loop, bit for bit. Each leaf's
+      // box is tested against all the cluster's vertices at once, two per SSE2 register (the same operations
+      // as the scalar test, which compiled to a branch per vertex and was a quarter of the time at 16 %).
       const std::size_t nq = q1 - q0;
       Sym Tq[kClusterSize];
       double Aq[kClusterSize];
@@ -605,31 +772,82 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
         Aq[j] = As;
         Cq[j] = I.V[I.order[q0 + j]];
       }
+      // Structure-of-arrays copy of the cluster's vertices for the leaf test below; missing vertices of the
+      // last cluster are put at infinity, where every box test says "outside" (no NaN arises: inf − x = inf).
+      alignas(16) double cx[kClusterSize], cy[kClusterSize], cz[kClusterSize];
+      for (std::size_t j = 0; j < kClusterSize; ++j) {
+        const Vec3 c = j < nq ? Cq[j] : Vec3::Constant(std::numeric_limits<double>::infinity());
+        cx[j] = c.x();
+        cy[j] = c.y();
+        cz[j] = c.z();
+      }
       for (const int id : leaves) {
         const NodeBox& nb = I.boxes[id];
+        unsigned char is_out[kClusterSize], is_in[kClusterSize];
+        {
+          const D2 lo[3] = {D2{} + nb.lo[0], D2{} + nb.lo[1], D2{} + nb.lo[2]};
+          const D2 hi[3] = {D2{} + nb.hi[0], D2{} + nb.hi[1], D2{} + nb.hi[2]};
+          const D2 zero{}, rr = D2{} + r2;
+          for (std::size_t j = 0; j < kClusterSize; j += 2) {
+            D2 c[3];
+            std::memcpy(&c[0], cx + j, sizeof(D2));
+            std::memcpy(&c[1], cy + j, sizeof(D2));
+            std::memcpy(&c[2], cz + j, sizeof(D2));
+            D2 dmin2 = zero, dmax2 = zero;
+            for (int i = 0; i < 3; ++i) {
+              const D2 l = lo[i] - c[i], h = c[i] - hi[i];
+              const D2 o = vmax(vmax(l, h), zero);
+              dmin2 += o * o;
+              const D2 far = vmax(-l, -h);
+              dmax2 += far * far;
+            }
+            const auto out2 = dmin2 > rr, in2 = dmax2 <= rr;
+            is_out[j] = out2[0] != 0, is_out[j + 1] = out2[1] != 0;
+            is_in[j] = in2[0] != 0, is_in[j + 1] = in2[1] != 0;
+          }
+        }
         for (std::size_t j = 0; j < nq; ++j) {
           const Vec3& c = Cq[j];
           Sym& T = Tq[j];
           double& area = Aq[j];
-          double dmin2 = 0, dmax2 = 0;
-          for (int i = 0; i < 3; ++i) {
-            const double l = nb.lo[i] - c[i], h = c[i] - nb.hi[i];
-            const double o = std::max(std::max(l, h), 0.0);
-            dmin2 += o * o;
-            const double far = std::max(-l, -h);
-            dmax2 += far * far;
-          }
-          if (dmin2 > r2) continue;
-          if (dmax2 <= r2) {
+          if (is_out[j]) continue;
+          if (is_in[j]) {
             const NodeSums& ns = I.sums[id];
             add(T, ns.tensor);
             area += ns.area;
             continue;
           }
+          // The leaf's distinct corners, two at a time: every corner inside means every triangle inside
+          // (convexity); the nearest corner minus the largest gap beyond r means every triangle misses the ball
+          // (TriCorners::gap). Otherwise triangle by triangle, from the same distances.
+          const int vf = I.leaf_vfirst[id], vn = I.leaf_vcount[id];
+          double qv[3 * kLeafSize + 1];
+          D2 qmin = D2{} + std::numeric_limits<double>::infinity(), qmax = D2{};
+          {
+            const D2 px = D2{} + c.x(), py = D2{} + c.y(), pz = D2{} + c.z();
+            for (int k = 0; k < vn; k += 2) {
+              D2 x, y, z;
+              std::memcpy(&x, &I.lvx[vf + k], sizeof(D2));
+              std::memcpy(&y, &I.lvy[vf + k], sizeof(D2));
+              std::memcpy(&z, &I.lvz[vf + k], sizeof(D2));
+              const D2 dx = x - px, dy = y - py, dz = z - pz;
+              const D2 q = dx * dx + dy * dy + dz * dz;
+              std::memcpy(&qv[k], &q, sizeof(D2));
+              qmin = vmin(qmin, q);
+              qmax = vmax(qmax, q);
+            }
+          }
+          if (std::max(qmax[0], qmax[1]) <= r2) {
+            const NodeSums& ns = I.sums[id];
+            add(T, ns.tensor);
+            area += ns.area;
+            continue;
+          }
+          if (std::min(qmin[0], qmin[1]) - I.leaf_gap[id] > r2) continue;
           for (int i = nb.first; i < nb.first + nb.count; ++i) {
             const TriCorners& tc = I.corners[i];
-            const Vec3 d0 = tc.p[0] - c, d1 = tc.p[1] - c, d2 = tc.p[2] - c;
-            const double q0 = d0.squaredNorm(), q1 = d1.squaredNorm(), q2 = d2.squaredNorm();
+            const auto& loc = I.tri_local[i];
+            const double q0 = qv[loc[0]], q1 = qv[loc[1]], q2 = qv[loc[2]];
             const bool in0 = q0 <= r2, in1 = q1 <= r2, in2 = q2 <= r2;
             if (in0 && in1 && in2) {  // convex: the whole triangle and its edges are inside
               const TriData& td = I.data[i];
@@ -637,8 +855,9 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
               area += td.area;
               continue;
             }
+            if (!(in0 || in1 || in2) && std::min({q0, q1, q2}) - tc.gap > r2) continue;  // exact (TriCorners::gap)
+            const Vec3 d0 = tc.p[0] - c, d1 = tc.p[1] - c, d2 = tc.p[2] - c;
             if (!(in0 || in1 || in2)) {
-              if (std::min({q0, q1, q2}) - tc.gap > r2) continue;  // exact (see TriCorners::gap)
               // Quick rejection on the triangle's own box.
               double tmin2 = 0;
               for (int a = 0; a < 3; ++a) {
@@ -650,8 +869,11 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
             UMBI_STAT(tri_clips);
             const TriData& td = I.data[i];
             if (td.area > 0) {
-              double frac[3];
-              area += cut_triangle_area(tc, td, c, radius, frac);
+              double frac[3], a;
+              const Vec3 dk[3] = {d0, d1, d2};
+              const double qk[3] = {q0, q1, q2};
+              if (!cut_triangle_far(tc, td, dk, qk, r2, frac, a)) a = cut_triangle_area(tc, td, c, radius, frac);
+              area += a;
               // The edge opposite corner k runs from corner k+1 to corner k+2: crossing index (k+1) mod 3.
               for (int k = 0; k < 3; ++k)
                 if ((td.owned & (1u << k)) && frac[(k + 1) % 3] > 0) add(T, td.edge[k], frac[(k + 1) % 3]);

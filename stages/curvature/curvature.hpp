@@ -5,7 +5,7 @@
 // ball of radius r centred on the vertex (every component of the mesh the ball reaches, not only the one through
 // the vertex); |e ∩ B| comes from segment–sphere clipping and |B| from clipping each triangle by the disk in
 // which the ball meets its plane (closed form). Only rounding separates the fast estimator from the naive
-// per-element sum (≤ 1e-13 relative in the tests and on bunny00; the contract is 1e-9).
+// per-element sum (≤ 3e-13 relative in the tests and on bunny00, bench_curvature; the contract is 1e-9).
 //
 // A property of eq. 8.4 itself, not of this implementation: T' sums ē ēᵀ in world coordinates, so edges far
 // from v, whose tangent planes are tilted by up to r/R, leak part of their weight into the normal direction.
@@ -87,10 +87,10 @@ void analyse(CurvatureField& f, const std::vector<Vec3>& nref);
 // Reusable multi-scale estimator: the neighbourhood structure is built once per mesh and each scale is
 // then one call (each scale is its own task-graph node in the engine).
 //
-// Structure: a bounding-volume hierarchy over the triangles (leaves of 4), each interior edge with β ≠ 0 owned by
+// Structure: a bounding-volume hierarchy over the triangles (leaves of ≤ 8), each interior edge with β ≠ 0 owned by
 // one of its faces, every node carrying Σ area and Σ β|e| ē ēᵀ of what it holds. A node entirely inside the ball
 // adds its sums, one entirely outside is skipped, and only triangles and edges cut by the sphere are clipped.
-// Vertices are processed in Morton order, in clusters of 16 that share the traversal of the upper levels.
+// Vertices are processed in compact clusters of 16 (median splits) that share the traversal of the upper levels.
 // Each vertex's sum runs in an order fixed by the mesh: same bits whatever the thread count.
 // Cost on bunny00 (37.7k vertices): see bench/curvature (all 15 scales in seconds; naive: minutes).
 // The estimator copies what it needs: the mesh and topology may be destroyed after construction.
