@@ -1,6 +1,7 @@
 # The issue's must-hold "without attack the payload is recovered exactly on every closed mesh": the blind
-# detector from scratch on the 17 closed meshes of the default data and the shared collection (stanford-bunny
-# is open), one embedding each, swept over the cell floor.
+# detector from scratch on the closed meshes of the default data and the shared collection (stanford-bunny
+# is open; the shared hand.off is shadowed by the default data's hand.off of the same name, so it is not in
+# this list), one embedding each, swept over the cell floor.
 #   ./umbi run configs/watermark_closed.yaml  →  results/watermark_closed/cells.csv (ber, recovered, mrms_diag)
 name: watermark_closed
 seed: 815
@@ -18,7 +19,6 @@ datasets:
   - {name: fandisk, path: fandisk.obj}
   - {name: fertility, path: fertility.off}
   - {name: hand-small, path: hand-small.off}
-  - {name: hand-shared, path: ../../shared/data/meshes/hand.off}
   - {name: horse, path: horse.off}
   - {name: igea, path: igea.off}
   - {name: max-planck-decimated, path: max-planck-decimated.obj}

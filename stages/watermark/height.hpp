@@ -49,8 +49,13 @@ struct HeightOptions {
   // to the coefficients (Head, band 30–126: ranges 0.2–0.95 % of the diagonal, noise of 0.02 % changes a
   // coefficient by 0.007–0.009 %, a third of the triplets' half-cells with 32 cells). The floor is relative to
   // the band (RST changes nothing; a smoothing that damps the band scales floor and ranges alike), and the
-  // count changes only where an attack moves a range across a factor of 2.
-  double step = 0.0;
+  // count changes only where an attack moves a range across a factor of 2. Default 0.05, measured
+  // (configs/sweep_step.yaml, Bunny / Horse / Head): it keeps the payload after noise 0.01 % of the diagonal
+  // on all three, 2 smoothing iterations and 11-bit quantization on Bunny and Head, where 0 keeps it after
+  // none of them; MRMS 0.029 / 0.040 / 0.025 % against 0.020 / 0.014 / 0.014 %. Without attack
+  // (configs/watermark_closed.yaml and the shared hand.off) it reads the payload on 16 of the 18 closed
+  // meshes (one bit missed on elephant and the default hand), 0 on 14 (this key).
+  double step = 0.05;
   // Margin, as a fraction of half a cell: the median is moved (if needed) to at least this far inside its
   // cell from the cell's borders. (0, 1]; 1 = the cell's centre.
   double strength = 1.0;
