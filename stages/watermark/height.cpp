@@ -154,7 +154,7 @@ spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Me
   for (int j = 0; j < T; ++j) {
     const Triplet t = sort_triplet(C, 3 * j);
     const MedianCells mc = median_cells(C, t, delta, o);
-    const CellReading c = read_cell(t.range > 0 ? mc.x : 0.0, mc.cells);
+    const CellReading c = read_cell(mc.x, mc.cells);
     r.bits[j] = c.bit;
     r.soft[j] = c.soft;
   }

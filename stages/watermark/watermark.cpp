@@ -285,9 +285,8 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   e.seeds = static_cast<int>(s.seeds.size());
   e.patches = static_cast<int>(s.patches.size());
   // Each round re-embeds into the patches the detector finds, which can also overwrite a state it read well
-  // (the seeds move again): the marked state the blind detector reads best (lowest BER, earliest on ties —
-  // the least distortion) is kept.
-  // Ranked by BER, then (among equal BER) by agreement: the margin left for an attack.
+  // (the seeds move again): the marked state the blind detector reads best is kept — lowest BER, then the
+  // highest agreement (the margin left for an attack), then the earliest (the least distortion).
   std::vector<Vec3> best_V;
   double best_ber = 2, best_agreement = -1;
   for (int round = 0;; ++round) {
