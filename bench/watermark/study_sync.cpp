@@ -29,9 +29,10 @@ struct PatchKey {
 };
 
 // Height coefficients 0..count of every patch, in its canonical rotation.
-std::vector<Eigen::VectorXd> height_coefficients(const spectral::SpectralBasis& b, const watermark::Synchronized& s, int first) {
+std::vector<Eigen::VectorXd> height_coefficients(const spectral::SpectralBasis& b, const std::vector<remesh::RemeshedPatch>& patches,
+                                                 int first) {
   std::vector<Eigen::VectorXd> out;
-  for (const auto& p : s.patches) {
+  for (const auto& p : patches) {
     const auto perm = spectral::rotate_lattice(b.level, watermark::canonical_rotation(b, p.mesh, first));
     const auto f = spectral::patch_frame(p.mesh, 0);
     const Vec3 z = f.axes.row(2).transpose();
@@ -51,7 +52,7 @@ void compare(const char* what, const spectral::SpectralBasis& b, const watermark
     std::sort(s.begin(), s.end());
     cp[{s}] = static_cast<int>(k);
   }
-  const auto ca = height_coefficients(b, a, first), cc = height_coefficients(b, c, first);
+  const auto ca = height_coefficients(b, a.patches, first), cc = height_coefficients(b, c.patches, first);
   const std::vector<int> edges = {1, 10, 20, 50, 100, 150, 250, 350, 450};
   std::vector<std::vector<double>> rel(edges.size() - 1);
   int matched = 0, rot = 0, unmapped = 0;
@@ -207,10 +208,10 @@ int main(int argc, char** argv) {
               dist.front(), dist[dist.size() / 4], dist[dist.size() / 2], dist[3 * dist.size() / 4], dist.back());
   const auto b = spectral::basis_for_level(o.level, 0, o.laplacian);
   const auto s0 = watermark::synchronize(m0, t0, S0, o);
+  const auto layout = watermark::height_layout(key, o.mark, o.payload_bits);
+  const auto bb = spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
   if (!attacked) {
     // The spectral step alone (own lattice) and the transfer alone (re-sampled at the very same uv).
-    const auto layout = watermark::height_layout(key, o.mark, o.payload_bits);
-    const auto bb = spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
     std::vector<std::vector<Vec3>> marked(s0.patches.size());
     int wrong = 0, total = 0;
     double lat = 0;
@@ -251,10 +252,9 @@ int main(int argc, char** argv) {
   report("same seeds", s_same);
   if (attacked) {
     // Per triplet: does the attack flip what the marked mesh's own lattices (same seeds) read, and how far does
-    // the median move in cells (x = cells·t)? Split by whether the lattice rotation read changed.
-    const auto s_m = watermark::synchronize(m0, t0, S0, o);
-    const auto layout = watermark::height_layout(key, o.mark, o.payload_bits);
-    const auto bb = spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
+    // the median move in cells (x = cells·t)? Split by whether the lattice rotation read changed. (m0 is the
+    // marked mesh here, so s0 holds its own lattices.)
+    const watermark::Synchronized& s_m = s0;
     std::map<PatchKey, int> idx;
     for (std::size_t k = 0; k < s_same.patches.size(); ++k) {
       auto q = s_same.partition.patches[k].seeds;
@@ -305,16 +305,9 @@ int main(int argc, char** argv) {
       // Magnitudes, % of the diagonal: band coefficients, triplet ranges, and the attack's change, per band third.
       std::vector<double> mag[3], rng[3], dch[3];
       const int T = watermark::height_triplets(o.mark);
+      const auto cm = height_coefficients(*bb, ra_m, o.mark.first), cx = height_coefficients(*bb, ra_a, o.mark.first);
       for (std::size_t k = 0; k < ra_m.size(); ++k) {
-        const auto coef = [&](const Mesh& P) {
-          const auto perm = spectral::rotate_lattice(bb->level, watermark::canonical_rotation(*bb, P, o.mark.first));
-          const auto f = spectral::patch_frame(P, 0);
-          const Vec3 z = f.axes.row(2).transpose();
-          Eigen::VectorXd h(P.nv());
-          for (std::size_t v = 0; v < P.nv(); ++v) h[v] = z.dot(P.V[perm[v]] - f.origin);
-          return Eigen::VectorXd(bb->analysis.middleRows(o.mark.first, 3 * T) * h);
-        };
-        const Eigen::VectorXd a = coef(ra_m[k].mesh), c = coef(ra_a[k].mesh);
+        const Eigen::VectorXd a = cm[k].segment(o.mark.first, 3 * T), c = cx[k].segment(o.mark.first, 3 * T);
         for (int j = 0; j < T; ++j) {
           const int g = 3 * j / T;
           const double lo = std::min({a[3 * j], a[3 * j + 1], a[3 * j + 2]}), hi = std::max({a[3 * j], a[3 * j + 1], a[3 * j + 2]});

@@ -261,6 +261,11 @@ typedef double D2 __attribute__((vector_size(16)));
 // std::max(a, b) lane by lane, with the same operand order (b when a < b, else a).
 inline D2 vmax(D2 a, D2 b) { return a < b ? b : a; }
 inline D2 vmin(D2 a, D2 b) { return b < a ? b : a; }
+inline D2 load2(const double* p) {  // two consecutive doubles, any alignment
+  D2 x;
+  std::memcpy(&x, p, sizeof(D2));
+  return x;
+}
 
 constexpr int kLeafSize = 8;
 constexpr std::size_t kClusterSize = 16;  // vertices sharing one traversal (see at_radius)
@@ -789,10 +794,7 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
           const D2 hi[3] = {D2{} + nb.hi[0], D2{} + nb.hi[1], D2{} + nb.hi[2]};
           const D2 zero{}, rr = D2{} + r2;
           for (std::size_t j = 0; j < kClusterSize; j += 2) {
-            D2 c[3];
-            std::memcpy(&c[0], cx + j, sizeof(D2));
-            std::memcpy(&c[1], cy + j, sizeof(D2));
-            std::memcpy(&c[2], cz + j, sizeof(D2));
+            const D2 c[3] = {load2(cx + j), load2(cy + j), load2(cz + j)};
             D2 dmin2 = zero, dmax2 = zero;
             for (int i = 0; i < 3; ++i) {
               const D2 l = lo[i] - c[i], h = c[i] - hi[i];
@@ -826,11 +828,7 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
           {
             const D2 px = D2{} + c.x(), py = D2{} + c.y(), pz = D2{} + c.z();
             for (int k = 0; k < vn; k += 2) {
-              D2 x, y, z;
-              std::memcpy(&x, &I.lvx[vf + k], sizeof(D2));
-              std::memcpy(&y, &I.lvy[vf + k], sizeof(D2));
-              std::memcpy(&z, &I.lvz[vf + k], sizeof(D2));
-              const D2 dx = x - px, dy = y - py, dz = z - pz;
+              const D2 dx = load2(&I.lvx[vf + k]) - px, dy = load2(&I.lvy[vf + k]) - py, dz = load2(&I.lvz[vf + k]) - pz;
               const D2 q = dx * dx + dy * dy + dz * dz;
               std::memcpy(&qv[k], &q, sizeof(D2));
               qmin = vmin(qmin, q);
