@@ -102,6 +102,15 @@ void bench_mesh(const std::string& path, int k, int level, const std::string& ou
   std::printf("  max angle distortion %.3f, max area distortion %.3f, max Hausdorff %.3g (%.3f %% of diagonal; "
               "remesh->surface %.3f %%, surface->remesh %.3f %%), patches within 0.2 %%: %d of %zu\n",
               ang, area, hmax, 100.0 * hmax / diag, 100.0 * hto / diag, 100.0 * hfrom / diag, within, r.size());
+  // Partition and remesh to the 0.2 % tolerance (accuracy seeds, remesh_to_tolerance).
+  remesh::TolerantRemesh tr;
+  const Step s_tol = measure([&] { tr = remesh::remesh_to_tolerance(m, t, seeds, {}, ro); });
+  int tol_nonbij = 0;
+  for (const auto& P : tr.partition.patches) tol_nonbij += !P.bijective;
+  std::printf("  to 0.2 %% tolerance  %7.3f s   peak %7.1f MB   rounds %d, accuracy seeds %d, seeds %zu, patches %zu, "
+              "max Hausdorff %.3f %% of diagonal (%s), non-bijective %d\n",
+              s_tol.seconds, s_tol.peak_mb, tr.rounds, tr.accuracy_seeds, tr.partition.seeds.size(), tr.patches.size(),
+              100.0 * tr.max_hausdorff / diag, tr.within ? "all within" : "NOT all within", tol_nonbij);
   if (!out.empty()) remesh::write_outputs(out + "/" + std::filesystem::path(path).stem().string(), m, p, r);
 }
 }  // namespace

@@ -162,8 +162,28 @@ SurfacePoint vertex_point(const Mesh& m, const Topology& t, int v) {
     throw std::invalid_argument("geodesic::vertex_point: vertex " + std::to_string(v) + " out of range");
   if (t.vf_offset.size() != m.nv() + 1) throw std::invalid_argument("geodesic::vertex_point: topology does not match the mesh");
   if (!has_face(t, v)) throw std::invalid_argument("geodesic::vertex_point: vertex " + std::to_string(v) + " has no face");
+  // The incident face is chosen by its corners' positions (sorted, lexicographically smallest), not by its
+  // index: callers that use the face itself (the partition locates seeds by their face) then see the same
+  // point after a relabelling of the mesh.
   SurfacePoint p;
+  const auto key = [&](int f) {
+    std::array<Vec3, 3> c{m.V[m.F[f][0]], m.V[m.F[f][1]], m.V[m.F[f][2]]};
+    std::sort(c.begin(), c.end(), lex_less);
+    return c;
+  };
+  const auto less_key = [&](const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+    for (int k = 0; k < 3; ++k) {
+      if (lex_less(a[k], b[k])) return true;
+      if (lex_less(b[k], a[k])) return false;
+    }
+    return false;
+  };
   p.face = t.vf[t.vf_offset[v]];
+  std::array<Vec3, 3> best = key(p.face);
+  for (int i = t.vf_offset[v] + 1; i < t.vf_offset[v + 1]; ++i) {
+    const std::array<Vec3, 3> k = key(t.vf[i]);
+    if (less_key(k, best)) { best = k; p.face = t.vf[i]; }
+  }
   p.barycentric.setZero();
   for (int k = 0; k < 3; ++k)
     if (m.F[p.face][k] == v) p.barycentric[k] = 1.0;

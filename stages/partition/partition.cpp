@@ -263,6 +263,15 @@ struct Attempt {
 // vertices away from it bit-identical, so they are reused instead of recomputed.
 using PatchKey = std::tuple<int, int, int, int, double>;
 using PatchCache = std::map<PatchKey, PatchWork>;
+}  // namespace
+
+struct PartitionCache::Impl {
+  PatchCache patches;
+};
+PartitionCache::PartitionCache() : impl(std::make_unique<Impl>()) {}
+PartitionCache::~PartitionCache() = default;
+
+namespace {
 
 PatchKey key_of(const geo::VoronoiVertex& v) { return {v.face, v.seeds[0], v.seeds[1], v.seeds[2], v.radius}; }
 
@@ -337,28 +346,60 @@ Attempt run_once(const Mesh& m, const Topology& t, const std::vector<geo::Surfac
   // Remaining faces join the nearest patch: Dijkstra over faces, key (distance, patch), lexicographic.
   std::vector<Vec3> bc(m.nf());
   for (std::size_t f = 0; f < m.nf(); ++f) bc[f] = barycentre(m, static_cast<int>(f));
-  std::vector<double> dist(m.nf(), kInf);
-  using Item = std::tuple<double, int, int>;  // distance, patch, face
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-  for (std::size_t f = 0; f < m.nf(); ++f)
-    if (owner[f] >= 0) {
-      dist[f] = 0;
-      q.emplace(0.0, owner[f], static_cast<int>(f));
-    }
-  while (!q.empty()) {
-    const auto [d, p, f] = q.top();
-    q.pop();
-    if (d != dist[f] || p != owner[f]) continue;
-    for (int k = 0; k < 3; ++k) {
-      const int g = other_face(t, f, k);
-      if (g < 0) continue;
-      const double nd = d + (bc[g] - bc[f]).norm();
-      if (nd < dist[g] || (nd == dist[g] && p < owner[g])) {
-        dist[g] = nd;
-        owner[g] = p;
-        q.emplace(nd, p, g);
+  const auto fill = [&] {
+    std::vector<double> dist(m.nf(), kInf);
+    using Item = std::tuple<double, int, int>;  // distance, patch, face
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
+    for (std::size_t f = 0; f < m.nf(); ++f)
+      if (owner[f] >= 0) {
+        dist[f] = 0;
+        q.emplace(0.0, owner[f], static_cast<int>(f));
+      }
+    while (!q.empty()) {
+      const auto [d, p, f] = q.top();
+      q.pop();
+      if (d != dist[f] || p != owner[f]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int g = other_face(t, f, k);
+        if (g < 0) continue;
+        const double nd = d + (bc[g] - bc[f]).norm();
+        if (nd < dist[g] || (nd == dist[g] && p < owner[g])) {
+          dist[g] = nd;
+          owner[g] = p;
+          q.emplace(nd, p, g);
+        }
       }
     }
+  };
+  fill();
+  // Remnants: a curved triangle that lost most of its claim to less distorted neighbours keeps a few faces that
+  // do not reach one of its seeds (farther from it than the piece is wide). No lattice drawn between its seeds
+  // can follow such a piece (its corners would be dragged 1–3 % of the diagonal across the surface), so its faces
+  // join their neighbours as above and the triangle is dropped.
+  if (o.drop_remnants) {
+    std::vector<std::vector<int>> pf(np);
+    for (std::size_t f = 0; f < m.nf(); ++f)
+      if (owner[f] >= 0) pf[owner[f]].push_back(static_cast<int>(f));
+    bool any = false;
+    for (int p = 0; p < np; ++p) {
+      if (pf[p].empty()) continue;
+      Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
+      for (int f : pf[p])
+        for (int v : m.F[f]) { lo = lo.cwiseMin(m.V[v]); hi = hi.cwiseMax(m.V[v]); }
+      double reach = 0;
+      for (int s : out.patches[p].seeds) {
+        const Vec3 x = geo::position(m, seeds[s]);
+        double r = kInf;
+        for (int f : pf[p])
+          for (int v : m.F[f]) r = std::min(r, (m.V[v] - x).norm());
+        reach = std::max(reach, r);
+      }
+      if (reach > (hi - lo).norm()) {
+        for (int f : pf[p]) owner[f] = -1;
+        any = true;
+      }
+    }
+    if (any) fill();
   }
   // Drop curved triangles left without faces (all their claims lost to less distorted neighbours).
   {
@@ -577,10 +618,16 @@ void finalize(const Mesh& m, const Topology& t, Partition& out, const PartitionO
 
 Partition partition(const Mesh& m, const Topology& t, const std::vector<geo::SurfacePoint>& seeds,
                     const PartitionOptions& o) {
+  PartitionCache cache;
+  return partition(m, t, seeds, o, cache);
+}
+
+Partition partition(const Mesh& m, const Topology& t, const std::vector<geo::SurfacePoint>& seeds,
+                    const PartitionOptions& o, PartitionCache& reuse) {
   if (t.face_edges.size() != m.nf()) throw std::invalid_argument("partition: topology does not match the mesh");
   if (!(o.circle_margin > 1.0)) throw std::invalid_argument("partition: circle_margin must be > 1");
   std::vector<geo::SurfacePoint> cur = seeds;
-  PatchCache cache;
+  PatchCache& cache = reuse.impl->patches;
   const double total_area = surface_area(m);
   // Option: a virtual seed that does not shrink the largest uncovered region (by ≥ 5 %) is withdrawn and the
   // rounds stop (the region is one the neighbouring circles cannot claim; further rounds only cost time).

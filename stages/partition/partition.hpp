@@ -46,6 +46,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,9 @@ struct PartitionOptions {
   // crushed protrusions inside the circle are skipped; but it is the smoother function of the seed positions:
   // horse, 30 seeds each moved by 0.2 % of the diagonal: lattice motion per patch median 0.16 % vs 0.45 %).
   bool triangle_maps = true;
+  // Drop remnant curved triangles (a few faces left after merging that lie farther from one of their seeds than
+  // they are wide); their faces join the nearest patches.
+  bool drop_remnants = true;
   HarmonicOptions harmonic;           // cotangent weight clamp of the disk maps
   geodesic::GeodesicOptions geodesic; // front method (max_distance is ignored: set per patch)
 };
@@ -122,6 +126,19 @@ struct Partition {
 // a topology that does not match the mesh.
 Partition partition(const Mesh& m, const Topology& t, const std::vector<geodesic::SurfacePoint>& seeds,
                     const PartitionOptions& o = {});
+
+// Circle patches built by earlier partition() calls on the same mesh, topology and options, reused where a
+// Voronoi vertex (face, seed triple, radius) is bit-identical — e.g. after appending seeds, away from them. The
+// result is the same as without the cache; only the time differs (remesh_to_tolerance's rounds).
+class PartitionCache {
+ public:
+  PartitionCache();
+  ~PartitionCache();
+  struct Impl;
+  std::unique_ptr<Impl> impl;
+};
+Partition partition(const Mesh& m, const Topology& t, const std::vector<geodesic::SurfacePoint>& seeds,
+                    const PartitionOptions& o, PartitionCache& cache);
 
 // Topology of one patch (faces given as mesh face indices): χ = V − E + F and boundary loops. A topological
 // disk has χ = 1 and one boundary loop.

@@ -154,6 +154,7 @@ struct PartitionCmd {
   std::string mesh, out;
   int farthest = 0;  // > 0: that many farthest-point seeds instead of the selected umbilics
   int level = 4;
+  double tolerance = 0;  // > 0: accuracy seeds until every patch is within this Hausdorff, % of the diagonal
   std::vector<std::string> sets;
 };
 
@@ -170,15 +171,33 @@ int run_partition(const PartitionCmd& c) {
     for (const auto& u : sel) seeds.push_back({u.triangle, u.barycentric});
     if (seeds.empty()) seeds.push_back(geodesic::vertex_point(m, t, 0));
   }
-  const auto p = partition::partition(m, t, seeds);
   remesh::RemeshOptions ro;
   ro.level = c.level;
-  const auto r = remesh::remesh(m, p, ro);
+  partition::Partition p;
+  std::vector<remesh::RemeshedPatch> r;
+  int accuracy_seeds = 0;
+  if (c.tolerance > 0) {
+    remesh::ToleranceOptions to;
+    to.hausdorff_percent = c.tolerance;
+    auto tr = remesh::remesh_to_tolerance(m, t, seeds, {}, ro, to);
+    if (!tr.within)
+      std::cerr << "warning: " << tr.rounds << " rounds left patches above " << engine::format_number(c.tolerance)
+                << " % (worst " << engine::format_number(100 * tr.max_hausdorff / bbox_diagonal(m)) << " %)\n";
+    p = std::move(tr.partition);
+    r = std::move(tr.patches);
+    accuracy_seeds = tr.accuracy_seeds;
+  } else {
+    p = partition::partition(m, t, seeds);
+    r = remesh::remesh(m, p, ro);
+  }
   remesh::write_outputs(c.out, m, p, r);
   std::size_t uncovered = 0;
   for (int f : p.face_patch) uncovered += f < 0;
-  std::cout << "seeds=" << seeds.size() << " virtual=" << p.virtual_seeds << " patches=" << p.patches.size()
-            << " uncovered_faces=" << uncovered << " -> " << c.out
+  double worst = 0;
+  for (const auto& x : r) worst = std::max(worst, x.hausdorff);
+  std::cout << "seeds=" << seeds.size() << " virtual=" << p.virtual_seeds << " accuracy_seeds=" << accuracy_seeds
+            << " patches=" << p.patches.size() << " uncovered_faces=" << uncovered
+            << " max_hausdorff=" << engine::format_number(100 * worst / bbox_diagonal(m)) << "% -> " << c.out
             << "/{patches.ply, delaunay_edges.ply, remeshed.ply, patches.csv, remesh.csv, summary.txt}\n";
   return 0;
 }
@@ -295,6 +314,9 @@ void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::strin
   part->add_option("--out", pc->out, "output folder")->required();
   part->add_option("--farthest", pc->farthest, "use K farthest-point seeds instead of the selected umbilics");
   part->add_option("--level", pc->level, "regular remesh level L ((2^L+1)(2^L+2)/2 vertices per patch)");
+  part->add_option("--tolerance", pc->tolerance,
+                   "add accuracy seeds until every remeshed patch is within this Hausdorff distance, % of the diagonal "
+                   "(e.g. 0.2; default 0: the seeds as given)");
   part->add_option("--set", pc->sets, "umbilic parameter key=value (as for `umbilics`)");
   part->callback([pc, &exit_code] {
     try {

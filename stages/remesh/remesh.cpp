@@ -11,6 +11,7 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 namespace umbi::remesh {
@@ -348,6 +349,52 @@ std::vector<RemeshedPatch> remesh(const Mesh& m, const partition::Partition& p, 
     }
   });
   return out;
+}
+
+TolerantRemesh remesh_to_tolerance(const Mesh& m, const Topology& t, const std::vector<geodesic::SurfacePoint>& seeds,
+                                   const partition::PartitionOptions& po, const RemeshOptions& ro,
+                                   const ToleranceOptions& to) {
+  if (!(to.hausdorff_percent > 0)) throw std::invalid_argument("remesh_to_tolerance: hausdorff_percent must be > 0");
+  RemeshOptions r = ro;
+  r.hausdorff = true;  // the refinement is driven by it
+  const double tol = 0.01 * to.hausdorff_percent * bbox_diagonal(m);
+  std::vector<geodesic::SurfacePoint> cur = seeds;
+  int accuracy = 0;
+  partition::PartitionCache cache;  // circle patches away from the new seeds are reused between rounds
+  for (int round = 0;; ++round) {
+    TolerantRemesh out;
+    out.partition = partition::partition(m, t, cur, po, cache);
+    out.patches = remesh(m, out.partition, r);
+    out.rounds = round;
+    out.accuracy_seeds = accuracy;
+    // Every seed after the caller's is virtual: coverage seeds of earlier rounds are passed back as seeds.
+    out.partition.virtual_seeds = static_cast<int>(out.partition.seeds.size() - seeds.size());
+    std::vector<Vec3> sp;
+    for (const auto& s : out.partition.seeds) sp.push_back(geodesic::position(m, s));
+    std::vector<int> add;
+    for (std::size_t k = 0; k < out.patches.size(); ++k) {
+      out.max_hausdorff = std::max(out.max_hausdorff, out.patches[k].hausdorff);
+      if (out.patches[k].hausdorff <= tol) continue;
+      // The patch's vertex farthest from all seeds (ties by position, so that the choice is index-free).
+      int vb = -1;
+      double db = -1;
+      for (int f : out.partition.patches[k].faces)
+        for (int v : m.F[f]) {
+          double d = std::numeric_limits<double>::infinity();
+          for (const Vec3& q : sp) d = std::min(d, (m.V[v] - q).squaredNorm());
+          if (d > db || (d == db && partition::position_less(m.V[v], m.V[vb]))) { db = d; vb = v; }
+        }
+      if (vb >= 0) add.push_back(vb);
+    }
+    out.within = add.empty();
+    if (out.within || round >= to.max_rounds) return out;
+    // In position order (seed order breaks ties in the partition, so it must not follow the vertex indexing).
+    std::sort(add.begin(), add.end(), [&](int a, int b) { return partition::position_less(m.V[a], m.V[b]); });
+    add.erase(std::unique(add.begin(), add.end()), add.end());
+    cur = out.partition.seeds;
+    for (int v : add) cur.push_back(geodesic::vertex_point(m, t, v));
+    accuracy += static_cast<int>(add.size());
+  }
 }
 
 void write_remeshed_ply(const std::string& path, const std::vector<RemeshedPatch>& r) {

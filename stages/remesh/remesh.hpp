@@ -72,6 +72,31 @@ Mesh regular_triangle(int level);
 // Remeshes every patch of the partition (parallel over patches; each result independent).
 std::vector<RemeshedPatch> remesh(const Mesh& m, const partition::Partition& p, const RemeshOptions& o = {});
 
+// Partition and remesh to a tolerance. The chapter adds virtual seeds where no geodesic circle reaches
+// (coverage); the lattice of a curved triangle at level L can only follow the surface as closely as the triangle
+// is small where the surface bends, so a fixed seed set cannot promise an accuracy (horse, 30 farthest-point
+// seeds, L = 4: 39 of 83 patches within 0.2 % of the diagonal; legs and ears). Accuracy seeds close the gap the
+// same way: every patch whose Hausdorff distance exceeds the tolerance gets a virtual seed at its vertex
+// farthest from all seeds (the centre of its largest empty circle, where the lattice is coarsest), and the
+// partition and remesh are recomputed, until every patch is within the tolerance or max_rounds is reached.
+// Measured (L = 4, 0.2 %, 30 farthest-point seeds): bunny00 5 rounds → 113 seeds; horse 6 rounds → 167;
+// max-planck-remesh10k 4 rounds → 77; igea (60 seeds) 5 rounds → 115.
+struct ToleranceOptions {
+  double hausdorff_percent = 0.2;  // largest per-patch Hausdorff distance, % of the bounding-box diagonal
+  int max_rounds = 12;             // refinement rounds at most (each: one partition and one remesh)
+};
+struct TolerantRemesh {
+  partition::Partition partition;  // seeds = input seeds, then every virtual one (coverage and accuracy)
+  std::vector<RemeshedPatch> patches;
+  int rounds = 0;                  // refinement rounds run (0: the input seeds were enough)
+  int accuracy_seeds = 0;          // virtual seeds added for accuracy (included in partition.virtual_seeds)
+  double max_hausdorff = 0;        // worst patch, mesh units
+  bool within = false;             // every patch within the tolerance
+};
+TolerantRemesh remesh_to_tolerance(const Mesh& m, const Topology& t, const std::vector<geodesic::SurfacePoint>& seeds,
+                                   const partition::PartitionOptions& po, const RemeshOptions& ro,
+                                   const ToleranceOptions& to = {});
+
 // All remeshed patches in one PLY, faces coloured by patch (Fig. 8.12).
 void write_remeshed_ply(const std::string& path, const std::vector<RemeshedPatch>& r);
 
