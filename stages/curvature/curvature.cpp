@@ -32,15 +32,25 @@
 // code path). What remains at 16 %: ~40 % cut_triangle_far (675 cut triangles per vertex, each needing two
 // roots and the segment: three square roots and three divisions), ~15 % leaf tests, ~30 % the per-triangle
 // classification of the ambiguous leaves, the rest traversal and sums.
+//
+// Third round (horse, one thread, process CPU, min of 3 alternating runs on a shared machine): (10) the
+// leaf-level outcome of each cluster vertex (box inside / straddling / outside) and the class of each triangle of
+// an ambiguous leaf (inside / possibly cut / missed) taken as bit masks and visited by set bit: the outcome
+// changes from one vertex or triangle to the next, and the branch per item was mispredicted often, −5 % at 16 %.
+// Same terms in the same order: the tensors are bit for bit those of before. Tried and dropped: the far clips of
+// a whole leaf and cluster batched two per SSE2 register (+30 %: the extra pass and its records cost more than
+// the lanes save), the far clip written branch-free (+8 %), adding the edge terms without the frac > 0 test (±0).
 #include "curvature/curvature.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
+#include <emmintrin.h>
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -788,7 +798,10 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
       }
       for (const int id : leaves) {
         const NodeBox& nb = I.boxes[id];
-        unsigned char is_out[kClusterSize], is_in[kClusterSize];
+        // Bit j: vertex j has the leaf's box inside its ball / the box straddles its sphere (neither bit: outside,
+        // as for the padding vertices at infinity). The vertices are then visited by set bit, so that the
+        // three-way outcome, which varies from vertex to vertex, costs no mispredicted branch per vertex.
+        unsigned in_bits = 0, cut_bits = 0;
         {
           const D2 lo[3] = {D2{} + nb.lo[0], D2{} + nb.lo[1], D2{} + nb.lo[2]};
           const D2 hi[3] = {D2{} + nb.hi[0], D2{} + nb.hi[1], D2{} + nb.hi[2]};
@@ -803,22 +816,23 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
               const D2 far = vmax(-l, -h);
               dmax2 += far * far;
             }
-            const auto out2 = dmin2 > rr, in2 = dmax2 <= rr;
-            is_out[j] = out2[0] != 0, is_out[j + 1] = out2[1] != 0;
-            is_in[j] = in2[0] != 0, is_in[j + 1] = in2[1] != 0;
+            const unsigned out2 = static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(dmin2 > rr)));
+            const unsigned in2 = static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(dmax2 <= rr)));
+            in_bits |= in2 << j;
+            cut_bits |= (~(out2 | in2) & 3u) << j;
           }
         }
-        for (std::size_t j = 0; j < nq; ++j) {
+        for (unsigned b = in_bits; b != 0; b &= b - 1) {
+          const int j = std::countr_zero(b);
+          const NodeSums& ns = I.sums[id];
+          add(Tq[j], ns.tensor);
+          Aq[j] += ns.area;
+        }
+        for (unsigned b = cut_bits; b != 0; b &= b - 1) {
+          const int j = std::countr_zero(b);
           const Vec3& c = Cq[j];
           Sym& T = Tq[j];
           double& area = Aq[j];
-          if (is_out[j]) continue;
-          if (is_in[j]) {
-            const NodeSums& ns = I.sums[id];
-            add(T, ns.tensor);
-            area += ns.area;
-            continue;
-          }
           // The leaf's distinct corners, two at a time: every corner inside means every triangle inside
           // (convexity); the nearest corner minus the largest gap beyond r means every triangle misses the ball
           // (TriCorners::gap). Otherwise triangle by triangle, from the same distances.
@@ -842,18 +856,30 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
             continue;
           }
           if (std::min(qmin[0], qmin[1]) - I.leaf_gap[id] > r2) continue;
-          for (int i = nb.first; i < nb.first + nb.count; ++i) {
-            const TriCorners& tc = I.corners[i];
-            const auto& loc = I.tri_local[i];
+          // Each triangle's class from the same distances, as bits (as for the vertices above): inside, or
+          // possibly cut (not excluded by TriCorners::gap); the rest miss the ball. Then in triangle order.
+          unsigned tri_in = 0, tri_cut = 0;
+          for (int k = 0; k < nb.count; ++k) {
+            const auto& loc = I.tri_local[nb.first + k];
             const double q0 = qv[loc[0]], q1 = qv[loc[1]], q2 = qv[loc[2]];
             const bool in0 = q0 <= r2, in1 = q1 <= r2, in2 = q2 <= r2;
-            if (in0 && in1 && in2) {  // convex: the whole triangle and its edges are inside
+            const bool all = in0 & in1 & in2;  // convex: the whole triangle and its edges are inside
+            const bool missed = !(in0 | in1 | in2) & (std::min({q0, q1, q2}) - I.corners[nb.first + k].gap > r2);
+            tri_in |= static_cast<unsigned>(all) << k;
+            tri_cut |= static_cast<unsigned>(!all & !missed) << k;
+          }
+          for (unsigned b = tri_in | tri_cut; b != 0; b &= b - 1) {
+            const int k = std::countr_zero(b), i = nb.first + k;
+            if (tri_in & (1u << k)) {
               const TriData& td = I.data[i];
               add(T, td.edges_sum);
               area += td.area;
               continue;
             }
-            if (!(in0 || in1 || in2) && std::min({q0, q1, q2}) - tc.gap > r2) continue;  // exact (TriCorners::gap)
+            const TriCorners& tc = I.corners[i];
+            const auto& loc = I.tri_local[i];
+            const double q0 = qv[loc[0]], q1 = qv[loc[1]], q2 = qv[loc[2]];
+            const bool in0 = q0 <= r2, in1 = q1 <= r2, in2 = q2 <= r2;
             const Vec3 d0 = tc.p[0] - c, d1 = tc.p[1] - c, d2 = tc.p[2] - c;
             if (!(in0 || in1 || in2)) {
               // Quick rejection on the triangle's own box.
@@ -907,7 +933,7 @@ CurvatureField estimate(const Mesh& m, const Topology& t, double radius) {
 // ---------------------------------------------------------------------------------------------------------
 // Filtering, eq. 8.16.
 
-CurvatureField filter(const Mesh& m, const Topology& t, const CurvatureField& in, const FilterOptions& o) {
+CurvatureField filter(const Mesh& m, const Topology& t, CurvatureField in, const FilterOptions& o) {
   if (o.steps < 0) throw std::invalid_argument("curvature filter: steps must be >= 0");
   if (!(o.nu >= 0) || !std::isfinite(o.nu)) throw std::invalid_argument("curvature filter: nu must be >= 0");
   const std::size_t nv = m.nv();
@@ -915,7 +941,7 @@ CurvatureField filter(const Mesh& m, const Topology& t, const CurvatureField& in
     throw std::invalid_argument("curvature filter: field has " + std::to_string(in.size()) + " vertices, mesh " +
                                 std::to_string(nv));
   if (t.vv_offset.size() != nv + 1) throw std::invalid_argument("curvature filter: topology does not match the mesh");
-  CurvatureField f = in;
+  CurvatureField f = std::move(in);
   if (o.steps == 0) return f;
   // w_ij = |q_j − q_i| / Σ_k |q_k − q_i| over the 1-ring N(q_i) (the chapter's distance ratios).
   std::vector<double> w(t.vv.size(), 0.0);

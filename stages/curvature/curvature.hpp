@@ -121,7 +121,8 @@ struct FilterOptions {
 // smoothed tangent planes; (3) the same filter on dmax (neighbours' axes sign-aligned first, result projected on
 // the tangent plane), dmin = n × dmax; (4) T' := κmax dmin dminᵀ + κmin dmax dmaxᵀ with the ORIGINAL κ (the
 // filter moves frames, not curvatures). steps = 0 returns the input unchanged. Jacobi updates (each pass reads
-// the previous one only), so the result does not depend on the thread count.
-CurvatureField filter(const Mesh& m, const Topology& t, const CurvatureField& in, const FilterOptions& o);
+// the previous one only), so the result does not depend on the thread count. `in` is taken by value: a caller
+// that replaces its field by the filtered one moves it in and saves a copy of every per-vertex array.
+CurvatureField filter(const Mesh& m, const Topology& t, CurvatureField in, const FilterOptions& o);
 
 }  // namespace umbi::curvature

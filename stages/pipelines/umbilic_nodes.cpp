@@ -134,7 +134,7 @@ std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std
          const double pct = c.params.list("curvature.scales")[static_cast<std::size_t>(c.replica)];
          curvature::CurvatureField f = pm.estimator->at_radius(pct / 100.0 * pm.diagonal);
          const auto fo = filter_options(c.params);
-         if (fo.steps > 0) f = curvature::filter(*pm.mesh, *pm.topology, f, fo);
+         if (fo.steps > 0) f = curvature::filter(*pm.mesh, *pm.topology, std::move(f), fo);
          auto s = umbilics::detect_at_scale(*pm.mesh, *pm.topology, f, umbilics::DetectOptions{}, pm.euler);
          s.radius_percent = pct;
          return s;

@@ -23,7 +23,7 @@ UmbilicsResult detect_robust_umbilics(const Mesh& m, const UmbilicsOptions& o) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sc.size(), 1), [&](const tbb::blocked_range<std::size_t>& br) {
     for (std::size_t s = br.begin(); s != br.end(); ++s) {
       curvature::CurvatureField f = est.at_radius(sc[s] / 100.0 * diag);
-      if (o.filter.steps > 0) f = curvature::filter(m, t, f, o.filter);
+      if (o.filter.steps > 0) f = curvature::filter(m, t, std::move(f), o.filter);
       r.scales[s] = detect_at_scale(m, t, f, o.detect, chi);
       r.scales[s].radius_percent = sc[s];
     }
