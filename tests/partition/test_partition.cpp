@@ -168,10 +168,14 @@ TEST(Partition, TorusEuler) {
 }
 
 TEST(Partition, RealMeshesCoverageGenusBijectivity) {
-  // Genus 0 (spot, bunny, max-planck, hand-small, fandisk), 1 (rocker-arm), 4 (fertility).
-  struct M { const char* file; int k; };
+  // Genus 0 (spot, bunny, max-planck, hand-small, fandisk, hand, armadillo, igea), 1 (rocker-arm), 4 (fertility);
+  // stanford-bunny is the raw scan with 5 holes (coverage and bijectivity; Euler's count is for closed surfaces).
+  // With horse (below), every mesh of the shared collection.
+  struct M { const char* file; int k; bool closed = true; };
   const M list[] = {{"spot.obj", 30}, {"rocker-arm.obj", 30}, {"fertility.off", 60}, {"bunny-libigl.off", 30},
-                    {"max-planck-decimated.obj", 30}, {"hand-small.off", 30}, {"fandisk.obj", 30}};
+                    {"max-planck-decimated.obj", 30}, {"hand-small.off", 30}, {"fandisk.obj", 30},
+                    {"max-planck-remesh10k.obj", 30}, {"hand.off", 30}, {"armadillo.obj", 30}, {"igea.off", 30},
+                    {"stanford-bunny.obj", 30, false}};
   int done = 0;
   for (const M& mm : list) {
     const std::string path = shared(mm.file);
@@ -188,7 +192,7 @@ TEST(Partition, RealMeshesCoverageGenusBijectivity) {
     // Euler (2k − 4 + 4g curved triangles, k counting virtual seeds): exact where the Voronoi diagram is clean,
     // within 10 % where thin parts make junctions merge (measured: fertility 126 vs 136, hand-small 57 vs 62).
     const double expected = 2.0 * static_cast<double>(c.p.seeds.size()) - 4 + 4 * ts.genus;
-    EXPECT_NEAR(static_cast<double>(c.p.patches.size()), expected, 0.1 * expected) << mm.file;
+    if (mm.closed) EXPECT_NEAR(static_cast<double>(c.p.patches.size()), expected, 0.1 * expected) << mm.file;
     // Curved triangles are topological disks (measured: at most 2 exceptions per mesh, merged pieces).
     EXPECT_LE(ck.non_disk, 2) << mm.file;
     ++done;
