@@ -44,6 +44,8 @@ std::vector<ParamSpec> watermark_params() {
        "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
       {"partition.virtual_rounds", Kind::integer, static_cast<long long>(d.partition.max_virtual_rounds),
        "rounds adding a virtual seed in the largest uncovered region", 0.0, 100.0, {}},
+      {"partition.drop_remnants", Kind::boolean, d.partition.drop_remnants,
+       "drop curved triangles left as remnants by the merge (faces farther from a seed than they are wide)", {}, {}, {}},
   };
 }
 
@@ -68,6 +70,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.detect_agreement = p.number("watermark.detect_agreement");
   o.partition.circle_margin = p.number("partition.circle_margin");
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));
+  o.partition.drop_remnants = p.boolean("partition.drop_remnants");
   return o;
 }
 
