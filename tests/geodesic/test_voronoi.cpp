@@ -217,6 +217,24 @@ void expect_covered(const Mesh& m, const std::vector<geo::SurfacePoint>& start, 
   EXPECT_GT(*std::max_element(g.distance.begin(), g.distance.end()), max_radius) << what;
 }
 
+// vertex_point picks its face by the corners' positions: after a relabelling (and corner rotation) of the mesh,
+// the surface point of the same vertex is on the same face, with the weight on the same corner.
+TEST(GeodesicInvariance, VertexPointFaceIsIndexFree) {
+  if (!std::filesystem::exists(shared("spot.obj"))) GTEST_SKIP() << "no " << shared("spot.obj");
+  const Mesh m = load_mesh(shared("spot.obj")).mesh;
+  const Topology t = Topology::build(m);
+  const umbi::testing::Reordered r = umbi::testing::reorder(m, 4242);
+  const Topology t2 = Topology::build(r.mesh);
+  std::vector<int> face_of(m.nf());
+  for (std::size_t f = 0; f < m.nf(); ++f) face_of[r.fmap[f]] = static_cast<int>(f);
+  int differ = 0;
+  for (int v = 0; v < static_cast<int>(m.nv()); v += 7) {
+    const geo::SurfacePoint a = geo::vertex_point(m, t, v), b = geo::vertex_point(r.mesh, t2, r.vmap[v]);
+    differ += face_of[b.face] != a.face || geo::position(m, a) != geo::position(r.mesh, b);
+  }
+  EXPECT_EQ(differ, 0);
+}
+
 TEST(GeodesicCoverage, VirtualSeedsCoverBunnyWithHoles) {
   if (!std::filesystem::exists(shared("stanford-bunny.obj"))) GTEST_SKIP() << "no " << shared("stanford-bunny.obj");
   const Mesh m = load_mesh(shared("stanford-bunny.obj")).mesh;

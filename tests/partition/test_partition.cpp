@@ -60,9 +60,24 @@ std::string shared(const std::string& name) { return umbi::testing::shared_mesh(
 // Every face in exactly one patch; counts of non-disk and non-bijective patches.
 struct Check {
   int non_disk = 0, non_bijective = 0, unassigned = 0;
+  int remnants = 0;  // patches farther from one of their seeds than they are wide (PartitionOptions::drop_remnants)
 };
 Check check(const Case& c) {
   Check k;
+  for (const auto& P : c.p.patches) {
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    for (int f : P.faces)
+      for (int v : c.m.F[f]) { lo = lo.cwiseMin(c.m.V[v]); hi = hi.cwiseMax(c.m.V[v]); }
+    double reach = 0;
+    for (int s : P.seeds) {
+      const Vec3 x = geo::position(c.m, c.p.seeds[s]);
+      double r = 1e300;
+      for (int f : P.faces)
+        for (int v : c.m.F[f]) r = std::min(r, (c.m.V[v] - x).norm());
+      reach = std::max(reach, r);
+    }
+    k.remnants += reach > (hi - lo).norm();
+  }
   std::vector<int> count(c.m.nf(), 0);
   for (std::size_t i = 0; i < c.p.patches.size(); ++i) {
     const auto& P = c.p.patches[i];
@@ -189,6 +204,7 @@ TEST(Partition, RealMeshesCoverageGenusBijectivity) {
     EXPECT_EQ(ck.unassigned, 0) << mm.file;
     EXPECT_EQ(c.p.unassigned_faces, 0) << mm.file;
     EXPECT_EQ(ck.non_bijective, 0) << mm.file;
+    EXPECT_EQ(ck.remnants, 0) << mm.file;
     // Euler (2k − 4 + 4g curved triangles, k counting virtual seeds): exact where the Voronoi diagram is clean,
     // within 10 % where thin parts make junctions merge (measured: fertility 126 vs 136, hand-small 57 vs 62).
     const double expected = 2.0 * static_cast<double>(c.p.seeds.size()) - 4 + 4 * ts.genus;
@@ -249,6 +265,27 @@ TEST(Partition, ReorderGivesTheSamePartitionAndRemesh) {
   expect_same_partition_after_reorder(surface(syn::Shape::blob, 6000), 24, "blob");
   const std::string path = shared("spot.obj");
   if (!path.empty()) expect_same_partition_after_reorder(load_mesh(path).mesh, 30, "spot");
+}
+
+// PartitionCache: circle patches of an earlier call are reused, the result is that of a fresh call (here after
+// appending seeds, as remesh_to_tolerance does) — and the remnant rule leaves none behind.
+TEST(Partition, CacheGivesTheSameResultAsAFreshCall) {
+  const Case c = run(surface(syn::Shape::blob, 6000), 24);
+  part::PartitionCache cache;
+  const part::Partition first = part::partition(c.m, c.t, c.seeds, {}, cache);
+  EXPECT_EQ(first.face_patch, c.p.face_patch);
+  auto more = first.seeds;
+  for (int v : {17, 1234, 4321}) more.push_back(geo::vertex_point(c.m, c.t, v));
+  const part::Partition cached = part::partition(c.m, c.t, more, {}, cache);
+  const part::Partition fresh = part::partition(c.m, c.t, more);
+  EXPECT_EQ(cached.face_patch, fresh.face_patch);
+  ASSERT_EQ(cached.patches.size(), fresh.patches.size());
+  for (std::size_t i = 0; i < fresh.patches.size(); ++i) {
+    EXPECT_EQ(cached.patches[i].seeds, fresh.patches[i].seeds);
+    EXPECT_EQ(cached.patches[i].disk.uv, fresh.patches[i].disk.uv) << "patch " << i;
+  }
+  EXPECT_GT(fresh.patches.size(), first.patches.size());
+  EXPECT_EQ(check(c).remnants, 0);
 }
 
 TEST(Partition, SameResultAtOneAndTwoThreads) {
