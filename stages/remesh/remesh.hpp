@@ -79,8 +79,9 @@ std::vector<RemeshedPatch> remesh(const Mesh& m, const partition::Partition& p, 
 // same way: every patch whose Hausdorff distance exceeds the tolerance gets a virtual seed at its vertex
 // farthest from all seeds (the centre of its largest empty circle, where the lattice is coarsest), and the
 // partition and remesh are recomputed, until every patch is within the tolerance or max_rounds is reached.
-// Measured (L = 4, 0.2 %, 30 farthest-point seeds): bunny00 5 rounds → 113 seeds; horse 6 rounds → 167;
-// max-planck-remesh10k 4 rounds → 77; igea (60 seeds) 5 rounds → 115.
+// Measured (L = 4, 0.2 %, 30 farthest-point seeds): bunny00 5 rounds → 111 seeds; horse 8 → 170;
+// max-planck-remesh10k 4 → 77; igea 5 → 90; every mesh of the shared collection and the default data within 4–11
+// rounds (bench_partition).
 struct ToleranceOptions {
   double hausdorff_percent = 0.2;  // largest per-patch Hausdorff distance, % of the bounding-box diagonal
   int max_rounds = 12;             // refinement rounds at most (each: one partition and one remesh)
