@@ -233,6 +233,42 @@ ClosestHit TriangleBVH::closest(const Vec3& p, double max_dist) const {
   return best;
 }
 
+bool TriangleBVH::any_within2(const Vec3& p, double r2) const {
+  if (empty()) return false;
+  int stack[kStack];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& nd = nodes_[stack[--top]];
+    if (box_distance2(p, nd.lo, nd.hi) > r2) continue;
+    if (nd.count > 0) {
+      for (int s = nd.index; s < nd.index + nd.count; ++s)
+        if ((p - closest_point_on_triangle(p, tri_[s][0], tri_[s][1], tri_[s][2])).squaredNorm() <= r2) return true;
+      continue;
+    }
+    if (top + 2 > kStack) throw std::runtime_error("TriangleBVH::any_within2: traversal stack overflow");
+    // Nearer child popped first: a point on or near the surface exits at its first leaf.
+    const int l = static_cast<int>(&nd - nodes_.data()) + 1, r = nd.index;
+    if (box_distance2(p, nodes_[l].lo, nodes_[l].hi) <= box_distance2(p, nodes_[r].lo, nodes_[r].hi)) {
+      stack[top++] = r;
+      stack[top++] = l;
+    } else {
+      stack[top++] = l;
+      stack[top++] = r;
+    }
+  }
+  return false;
+}
+
+double TriangleBVH::max_distance2(const std::vector<Vec3>& points, double floor2) const {
+  // A point within the running maximum cannot raise it: the any-hit test settles it, usually at the first
+  // leaf; only the others need their exact closest distance.
+  double h2 = floor2;
+  for (const Vec3& q : points)
+    if (!any_within2(q, h2)) h2 = std::max(h2, (q - closest(q).point).squaredNorm());  // closest()'s own d²
+  return h2;
+}
+
 RayHit TriangleBVH::intersect(const Vec3& origin, const Vec3& dir, double tmax, double tmin) const {
   RayHit best;
   if (empty() || !(tmin <= tmax)) return best;

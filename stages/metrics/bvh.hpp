@@ -56,6 +56,13 @@ class TriangleBVH {
   // Closest point among the triangles within max_dist of p; face = -1 when there is none.
   ClosestHit closest(const Vec3& p, double max_dist) const;
 
+  // Whether some triangle lies within squared distance r2 of p (stops at the first one found).
+  bool any_within2(const Vec3& p, double r2) const;
+  // max(floor2, max over `points` of the squared distance to the surface): the one-sided Hausdorff distance
+  // squared, bit-identical to the maximum of closest() over the points, at the cost of an any-hit test for
+  // every point that cannot raise the running maximum.
+  double max_distance2(const std::vector<Vec3>& points, double floor2 = 0) const;
+
   // First hit of the ray origin + t·dir with t in [tmin, tmax] (both faces of a triangle count).
   RayHit intersect(const Vec3& origin, const Vec3& dir, double tmax = std::numeric_limits<double>::infinity(),
                    double tmin = 0.0) const;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -322,14 +323,15 @@ std::vector<RemeshedPatch> remesh(const Mesh& m, const partition::Partition& p, 
       RemeshedPatch& R = out[k];
       const Eigen::Vector2d c0 = P.corners[P.corner[0]], c1 = P.corners[P.corner[1]], c2 = P.corners[P.corner[2]];
       // Remesh → surface: a barycentric lattice of samples on every remeshed triangle, against the whole surface.
-      double h = 0;
+      std::vector<Vec3> samples;
+      samples.reserve(R.mesh.nf() * (hs + 1) * (hs + 2) / 2);
       for (const Face& f : R.mesh.F)
         for (int j = 0; j <= hs; ++j)
           for (int i = 0; i + j <= hs; ++i) {
             const double wb = static_cast<double>(i) / hs, wc = static_cast<double>(j) / hs;
-            const Vec3 q = (1 - wb - wc) * R.mesh.V[f[0]] + wb * R.mesh.V[f[1]] + wc * R.mesh.V[f[2]];
-            h = std::max(h, surface.closest(q).dist);
+            samples.push_back((1 - wb - wc) * R.mesh.V[f[0]] + wb * R.mesh.V[f[1]] + wc * R.mesh.V[f[2]]);
           }
+      double h = std::sqrt(surface.max_distance2(samples));
       R.to_surface = h;
       // Surface → remesh: the original vertices the patch stands for. With a triangle map these are all the
       // vertices of the patch's faces (all inside the uv triangle by construction), against the whole remeshed
@@ -337,13 +339,15 @@ std::vector<RemeshedPatch> remesh(const Mesh& m, const partition::Partition& p, 
       const metrics::TriangleBVH patch_bvh(R.mesh);
       const metrics::TriangleBVH& target = P.triangle_map ? remeshed : patch_bvh;
       const double area = (c1 - c0).x() * (c2 - c0).y() - (c1 - c0).y() * (c2 - c0).x();
+      std::vector<Vec3> originals;
       for (std::size_t v = 0; v < P.disk.vertices.size(); ++v) {
         const Eigen::Vector2d u = P.disk.uv[v] - c0;
         const double wb = (u.x() * (c2 - c0).y() - u.y() * (c2 - c0).x()) / area;
         const double wc = ((c1 - c0).x() * u.y() - (c1 - c0).y() * u.x()) / area;
         if (!P.triangle_map && (wb < 0 || wc < 0 || wb + wc > 1)) continue;
-        R.from_surface = std::max(R.from_surface, target.closest(m.V[P.disk.vertices[v]]).dist);
+        originals.push_back(m.V[P.disk.vertices[v]]);
       }
+      R.from_surface = std::sqrt(target.max_distance2(originals));
       h = std::max(h, R.from_surface);
       R.hausdorff = h;
     }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace umbi;
@@ -99,6 +100,28 @@ TEST(Metrics, BvhClosestMatchesBruteForce) {
   const ClosestHit far = bvh.closest(Vec3(10, 0, 0));
   EXPECT_EQ(bvh.closest(Vec3(10, 0, 0), 0.5 * far.dist).face, -1);
   EXPECT_EQ(bvh.closest(Vec3(10, 0, 0), 2.0 * far.dist).dist, far.dist);
+}
+
+// The running-maximum Hausdorff (any-hit test first) gives exactly the maximum of closest() over the points,
+// bit for bit, whatever their order; any_within2 agrees with the exact distance on both sides of it.
+TEST(Metrics, BvhMaxDistanceEqualsMaxOfClosest) {
+  const Mesh m = blob_mesh();
+  const TriangleBVH bvh(m);
+  Rng rng(29);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 3000; ++i)
+    pts.push_back(i % 50 == 0 ? random_point(rng, 2.0) : Vec3(m.V[rng.below(m.nv())] + random_point(rng, 0.02)));
+  double h = 0;
+  for (const Vec3& p : pts) h = std::max(h, bvh.closest(p).dist);
+  EXPECT_EQ(std::sqrt(bvh.max_distance2(pts)), h);
+  std::reverse(pts.begin(), pts.end());
+  EXPECT_EQ(std::sqrt(bvh.max_distance2(pts)), h);
+  EXPECT_EQ(bvh.max_distance2(pts, 4 * h * h), 4 * h * h);  // the floor
+  for (int i = 0; i < 200; ++i) {
+    const double d = bvh.closest(pts[i]).dist;
+    EXPECT_TRUE(bvh.any_within2(pts[i], 1.01 * d * d + 1e-300));
+    EXPECT_FALSE(bvh.any_within2(pts[i], 0.99 * d * d));
+  }
 }
 
 TEST(Metrics, BvhRayMatchesBruteForce) {
