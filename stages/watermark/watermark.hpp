@@ -94,7 +94,11 @@ struct WatermarkOptions {
   // that; 16 by default because the band must stay low (64 bits need 192 eigenvectors, up to the 202nd, which
   // the transfer reproduces badly: a third of the triplets wrong on Head even at the embedder's own uv).
   int payload_bits = 16;
-  int rounds = 6;                         // embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion)
+  // Embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion; the loop stops at the first round the
+  // blind detector reads the payload, so a mesh read early is marked exactly as with fewer rounds). 10: with 6,
+  // three of the 18 closed meshes stayed one or two bits off (elephant, fandisk, hand-small, all read after 8–9
+  // rounds, at MRMS 0.050 / 0.17 / 0.048 % of the diagonal); the others stop after 1–3 rounds either way.
+  int rounds = 10;
   // The rounds stop once the blind detector reads the payload and its mean patch agreement reaches this
   // (0: at the first exact reading). Agreement is the margin an attack has to eat: a state read exactly with
   // agreement 0.4 (a third of the triplets wrong) falls to the first small perturbation.
