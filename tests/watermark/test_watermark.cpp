@@ -120,8 +120,8 @@ std::vector<std::uint8_t>* BlindRoundTrip::payload_ = nullptr;
 watermark::Embedding* BlindRoundTrip::marked_ = nullptr;
 
 // The embedding keeps the mesh's connectivity and vertex count and reports its distortion; the blind
-// detector, run from scratch on the marked mesh, reads the payload back exactly (bunny-libigl is one of the
-// 15 of 17 closed meshes where it does today, README "Watermark today"), within the invisibility aim's order.
+// detector, run from scratch on the marked mesh, reads the payload back exactly (as on all 18 closed meshes of
+// the default data and the shared collection, README "Watermark today"), within the invisibility aim's order.
 TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndTheBlindDetectorReadsThePayload) {
   const auto& e = *marked_;
   EXPECT_EQ(e.mesh.F, original_->F);
@@ -135,6 +135,27 @@ TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndTheBlindDetectorReadsThePayload) 
   EXPECT_EQ(d.bits.size(), payload_->size());
   EXPECT_TRUE(d.recovered) << "blind BER " << d.ber << " after " << e.rounds << " rounds";
   EXPECT_EQ(d.bits, *payload_);
+}
+
+// The coarsest closed mesh of the shared collection (1502 vertices, ~30 per patch), with the key of
+// configs/watermark_closed.yaml ("0x5eed" as a string): the blind detector reads the payload only after several
+// re-embedding rounds (measured: 8, MRMS 0.048 %), which is why the default is 10 rounds; with 6 it stayed one
+// bit off. On such coarse meshes recovery still depends on the key: keys k1…k6 read it on 4 of 6 for hand-small
+// and elephant, 6 of 6 for spot (README "Watermark today").
+TEST(BlindRecovery, CoarseMeshReadsAfterTheReembeddingRounds) {
+  const std::string path = std::string(UMBI_TEST_SHARED_DATA) + "/hand-small.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
+  const Mesh m = load_mesh(path).mesh;
+  const watermark::WatermarkOptions o;
+  const std::uint64_t key = watermark::key_from_string("0x5eed");
+  const auto payload = watermark::default_payload(key, o.payload_bits);
+  const auto e = watermark::embed(m, key, payload, o);
+  const auto d = watermark::detect(e.mesh, key, o, &payload);
+  std::printf("hand-small: %d rounds, MRMS %.3f %%, blind BER %.3f, agreement %.2f\n", e.rounds, e.mrms_percent, d.ber,
+              d.agreement);
+  EXPECT_TRUE(d.recovered) << "blind BER " << d.ber << " after " << e.rounds << " rounds";
+  EXPECT_GT(e.rounds, 1);
+  EXPECT_LT(e.mrms_percent, 0.1);
 }
 
 // Vertex and face order do not matter: embedding a reordered copy gives the reordered embedding, bit for bit.
