@@ -80,7 +80,8 @@ struct SurfacePoint {
 };
 
 // The surface point at vertex v: the incident face whose sorted corner positions are lexicographically
-// smallest (index-free), with weight 1 on v. The distances do not depend on which incident face is chosen. Throws std::invalid_argument if v is out of range or isolated.
+// smallest (index-free), with weight 1 on v. The distances do not depend on which incident face is chosen.
+// Throws std::invalid_argument if v is out of range or isolated.
 SurfacePoint vertex_point(const Mesh& m, const Topology& t, int v);
 // Position b0·V0 + b1·V1 + b2·V2 (summed in an order fixed by the vertex positions, so invariant under
 // face rotation). Throws std::invalid_argument for a face out of range.

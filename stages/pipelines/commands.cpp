@@ -316,7 +316,8 @@ void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::strin
   part->add_option("--level", pc->level, "regular remesh level L ((2^L+1)(2^L+2)/2 vertices per patch)");
   part->add_option("--tolerance", pc->tolerance,
                    "add accuracy seeds until every remeshed patch is within this Hausdorff distance, % of the diagonal "
-                   "(e.g. 0.2; default 0: the seeds as given)");
+                   "(e.g. 0.2; default 0: the seeds as given)")
+      ->check(CLI::Range(0.0, 100.0));
   part->add_option("--set", pc->sets, "umbilic parameter key=value (as for `umbilics`)");
   part->callback([pc, &exit_code] {
     try {
