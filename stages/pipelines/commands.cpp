@@ -175,7 +175,7 @@ int run_partition(const PartitionCmd& c) {
   ro.level = c.level;
   partition::Partition p;
   std::vector<remesh::RemeshedPatch> r;
-  int accuracy_seeds = 0;
+  int accuracy_seeds = -1, rounds = 0;  // −1: not asked for (no tolerance)
   if (c.tolerance > 0) {
     remesh::ToleranceOptions to;
     to.hausdorff_percent = c.tolerance;
@@ -186,6 +186,7 @@ int run_partition(const PartitionCmd& c) {
     p = std::move(tr.partition);
     r = std::move(tr.patches);
     accuracy_seeds = tr.accuracy_seeds;
+    rounds = tr.rounds;
   } else {
     p = partition::partition(m, t, seeds);
     r = remesh::remesh(m, p, ro);
@@ -195,8 +196,9 @@ int run_partition(const PartitionCmd& c) {
   for (int f : p.face_patch) uncovered += f < 0;
   double worst = 0;
   for (const auto& x : r) worst = std::max(worst, x.hausdorff);
-  std::cout << "seeds=" << seeds.size() << " virtual=" << p.virtual_seeds << " accuracy_seeds=" << accuracy_seeds
-            << " patches=" << p.patches.size() << " uncovered_faces=" << uncovered
+  std::cout << "seeds=" << seeds.size() << " virtual=" << p.virtual_seeds;
+  if (accuracy_seeds >= 0) std::cout << " accuracy_seeds=" << accuracy_seeds << " rounds=" << rounds;
+  std::cout << " patches=" << p.patches.size() << " uncovered_faces=" << uncovered
             << " max_hausdorff=" << engine::format_number(100 * worst / bbox_diagonal(m)) << "% -> " << c.out
             << "/{patches.ply, delaunay_edges.ply, remeshed.ply, patches.csv, remesh.csv, summary.txt}\n";
   return 0;

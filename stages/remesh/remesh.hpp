@@ -81,10 +81,10 @@ std::vector<RemeshedPatch> remesh(const Mesh& m, const partition::Partition& p, 
 // partition and remesh are recomputed, until every patch is within the tolerance or max_rounds is reached.
 // Measured (L = 4, 0.2 %, 30 farthest-point seeds): bunny00 5 rounds → 111 seeds; horse 8 → 170;
 // max-planck-remesh10k 4 → 77; igea 5 → 90; every mesh of the shared collection and the default data within 4–11
-// rounds (bench_partition).
+// rounds (bench_partition) except camel (0.207 % after 12 rounds, within after 13: hence max_rounds 20).
 struct ToleranceOptions {
   double hausdorff_percent = 0.2;  // largest per-patch Hausdorff distance, % of the bounding-box diagonal
-  int max_rounds = 12;             // refinement rounds at most (each: one partition and one remesh)
+  int max_rounds = 20;             // refinement rounds at most (each: one partition and one remesh)
 };
 struct TolerantRemesh {
   partition::Partition partition;  // seeds = input seeds, then every virtual one (coverage and accuracy)
