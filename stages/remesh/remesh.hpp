@@ -75,7 +75,7 @@ std::vector<RemeshedPatch> remesh(const Mesh& m, const partition::Partition& p, 
 // Partition and remesh to a tolerance. The chapter adds virtual seeds where no geodesic circle reaches
 // (coverage); the lattice of a curved triangle at level L can only follow the surface as closely as the triangle
 // is small where the surface bends, so a fixed seed set cannot promise an accuracy (horse, 30 farthest-point
-// seeds, L = 4: 39 of 83 patches within 0.2 % of the diagonal; legs and ears). Accuracy seeds close the gap the
+// seeds, L = 4: 37 of 76 patches within 0.2 % of the diagonal, the worst 2.9 %: legs and ears). Accuracy seeds close the gap the
 // same way: every patch whose Hausdorff distance exceeds the tolerance gets a virtual seed at its vertex
 // farthest from all seeds (the centre of its largest empty circle, where the lattice is coarsest), and the
 // partition and remesh are recomputed, until every patch is within the tolerance or max_rounds is reached.
