@@ -13,6 +13,7 @@
 
 #include "../proc_stats.hpp"
 #include "attacks/attacks.hpp"
+#include "mesh/fairing.hpp"
 #include "mesh/io.hpp"
 #include "mesh/random.hpp"
 #include "synthetic/synthetic.hpp"
@@ -98,7 +99,16 @@ struct Prepared {
   std::vector<um::ScaleUmbilics> scales;
 };
 
+// --fair W: every mesh (original and attacked) is faired (mesh/fairing.hpp, wavelength W % of the diagonal)
+// before the detection, as UmbilicsOptions::fairing does.
+double g_fair = 0;
+
 Prepared prepare(const std::string& cache, const std::string& label, Mesh m) {
+  if (g_fair > 0) {
+    FairingOptions fo;
+    fo.wavelength_percent = g_fair;
+    m = implicit_fairing(m, fo);
+  }
   Prepared p{label, std::move(m), {}};
   const std::string path = cache + "/" + label + ".bin";
   if (load(path, p.scales)) return p;
@@ -209,6 +219,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--cache" && i + 1 < argc) cache = argv[++i];
     else if (a == "--mesh" && i + 1 < argc) meshes.push_back(argv[++i]);
+    else if (a == "--fair" && i + 1 < argc) g_fair = std::atof(argv[++i]);
     else if (a == "--profile" && i + 1 < argc) {
       profile(argv[++i]);
       return 0;

@@ -9,6 +9,7 @@
 // the changed surface ("same seeds": partition + remesh noise) and for the re-detected seeds ("blind").
 #include "attacks/attacks.hpp"
 #include "mesh/io.hpp"
+#include "metrics/bvh.hpp"
 #include "watermark/watermark.hpp"
 
 #include <algorithm>
@@ -91,7 +92,7 @@ void compare(const char* what, const spectral::SpectralBasis& b, const watermark
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P|mark+TYPE:S] [level=L first=F components=K strength=S iterations=I guard=G rounds=R]\n");
+    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P|mark+TYPE:S, TYPE noise|smoothing|quantization|decimation|subdivision|midpoint] [level=L first=F components=K strength=S iterations=I guard=G rounds=R]\n");
     return 2;
   }
   const std::string pert = argc > 2 ? argv[2] : "mark";
@@ -114,12 +115,20 @@ int main(int argc, char** argv) {
     else if (k == "cells") o.mark.cells = static_cast<int>(v);
     else if (k == "bits") o.payload_bits = static_cast<int>(v);
     else if (k == "smooth") o.sync_smoothing.iterations = static_cast<int>(v);
+    else if (k == "fair") o.sync_fairing.wavelength_percent = v;
+    else if (k == "margin") o.partition.circle_margin = v;
+    else if (k == "clip") o.partition.clip_circles = v != 0;
+    else if (k == "soft") o.soft_votes = v != 0;
+    else if (k == "fairsteps") o.sync_fairing.steps = static_cast<int>(v);
     else if (k == "lambda") o.sync_smoothing.lambda = v;
     else if (k == "mu") o.sync_smoothing.taubin_mu = v;
     else if (k == "candmin") o.features.select.candidate_min_percent = v;
     else if (k == "nms") o.features.select.nms_percent = v;
     else if (k == "maxsel") o.features.select.max_selected = static_cast<int>(v);
     else if (k == "votemin") o.features.select.vote_min_percent = v;
+    else if (k == "voteedges") o.features.select.vote_min_edges = v;
+    else if (k == "candedges") o.features.select.candidate_min_edges = v;
+    else if (k == "matchedges") o.features.select.match_edges = v;
     else if (k == "edge") o.mark.edge_guard = v;
     else if (k == "ls") o.transfer = v != 0 ? watermark::Transfer::kLeastSquares : watermark::Transfer::kInterpolate;
     else if (k == "refine") o.features.select.refine_edges = v;
@@ -134,9 +143,10 @@ int main(int argc, char** argv) {
   Mesh m1;
   const std::uint64_t key = 7;
   const auto payload = watermark::default_payload(key, o.payload_bits);
-  // "mark+TYPE:S": the perturbation is an attack on the marked mesh (noise, smoothing or quantization: the
-  // connectivity stays, so the marked mesh's own seeds can be re-used on the attacked one). The reference
-  // is then the marked mesh: its seeds, lattices and the payload it carries.
+  // "mark+TYPE:S": the perturbation is an attack on the marked mesh. The reference is then the marked mesh: its
+  // seeds, lattices and the payload it carries. Where the attack keeps the connectivity (noise, smoothing,
+  // quantization) the marked mesh's own seeds are re-used as they are; where it re-samples the surface
+  // (decimation, subdivision) they are carried over by their closest point on the attacked surface.
   const bool attacked = pert.rfind("mark+", 0) == 0;
   if (attacked) {
     const auto e = watermark::embed(m0, key, payload, o);
@@ -149,8 +159,10 @@ int main(int argc, char** argv) {
     attacks::AttackOptions a;
     a.type = at.substr(0, colon);
     a.strength = colon == std::string::npos ? 0.0 : std::atof(at.c_str() + colon + 1);
-    if (a.type != "noise" && a.type != "smoothing" && a.type != "quantization") {
-      std::fprintf(stderr, "mark+TYPE: noise, smoothing or quantization (same connectivity)\n");
+    // "midpoint": 1-to-4 subdivision that keeps the surface exactly (only the sampling changes).
+    if (a.type == "midpoint") a.type = "subdivision", a.scheme = "midpoint";
+    if (a.type != "noise" && a.type != "smoothing" && a.type != "quantization" && a.type != "decimation" && a.type != "subdivision") {
+      std::fprintf(stderr, "mark+TYPE: noise, smoothing, quantization, decimation, subdivision or midpoint\n");
       return 2;
     }
     m1 = attacks::apply_attack(m0, a, 11).mesh;
@@ -169,8 +181,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "unknown perturbation %s\n", pert.c_str());
     return 2;
   }
+  const bool same_connectivity = m1.F == m0.F;
   double ms = 0;
-  for (std::size_t v = 0; v < m0.nv(); ++v) ms += (m1.V[v] - m0.V[v]).squaredNorm();
+  if (same_connectivity)
+    for (std::size_t v = 0; v < m0.nv(); ++v) ms += (m1.V[v] - m0.V[v]).squaredNorm();
   std::printf("%s: %zu vertices, perturbation %s, vertex rms %.4f %% of the diagonal, level %d\n", argv[1], m0.nv(), pert.c_str(),
               100 * std::sqrt(ms / m0.nv()) / diag, o.level);
   const Topology t0 = Topology::build(m0);
@@ -237,7 +251,20 @@ int main(int argc, char** argv) {
     std::printf("one round: wrong triplets on the own lattices %d / %d (lattice rms %.4f %%), after transfer at the same uv %d / %d\n",
                 wrong, total, 100 * std::sqrt(lat / nl) / diag, wrong_uv, total);
   }
-  const auto s_same = watermark::synchronize(m1, t0, S0, o);
+  // The embedder's seeds on the attacked surface: as they are, or by their closest point where the attack
+  // changed the connectivity (their faces and barycentric coordinates then refer to the attacked mesh).
+  std::vector<umbilics::Umbilic> S0_on_m1 = S0;
+  const Topology t1 = same_connectivity ? t0 : Topology::build(m1);
+  if (!same_connectivity) {
+    const metrics::TriangleBVH bvh(m1);
+    for (auto& u : S0_on_m1) {
+      const auto h = bvh.closest(u.position);
+      u.triangle = h.face;
+      u.barycentric = h.barycentric;
+      u.position = h.point;
+    }
+  }
+  const auto s_same = watermark::synchronize(m1, t1, S0_on_m1, o);
   std::vector<int> id(s0.partition.seeds.size());
   for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<int>(i);
   compare("same seeds", *b, s0, s_same, id, o.mark.first);
@@ -291,7 +318,7 @@ int main(int argc, char** argv) {
     // The same partition and maps as on the marked mesh, only the heights re-sampled on the attacked surface (same
     // connectivity: the lattice points keep their faces and barycentric coordinates): what the attack does to
     // the coefficients without moving the lattice.
-    {
+    if (same_connectivity) {
       remesh::RemeshOptions ro;
       ro.level = o.level;
       ro.hausdorff = false;
@@ -322,7 +349,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const auto s1 = watermark::synchronize(m1, t0, S1, o);
+  const auto s1 = watermark::synchronize(m1, t1, S1, o);
   // Every partition seed (umbilics and the virtual ones) to the nearest of the detector's within 1 %.
   std::vector<int> pmap(s0.partition.seeds.size(), -1);
   int virt_lost = 0;

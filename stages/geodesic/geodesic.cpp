@@ -3,6 +3,8 @@
 // Voronoi labelling of faces, Voronoi vertices, adjacency and farthest-point coverage. See geodesic.hpp.
 #include "geodesic/geodesic.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -86,11 +88,10 @@ double extend(Method method, const Mesh& m, const GeodesicField& f, int s, int u
   return f.distance[u] + (m.V[v] - m.V[u]).norm();
 }
 
-// Interpolated distance of seed s at the barycentre of face fi: mean over the three vertices of d_s, taken from
-// the vertex itself where it carries s, else extended from the face's s-vertices (the nearest one).
-double seed_at_barycentre(const Mesh& m, const GeodesicField& f, int fi, int s) {
+// d_s at the three corners of face fi: taken from the vertex itself where it carries s, else extended from the
+// face's s-vertices (the nearest one).
+void seed_corner_distances(const Mesh& m, const GeodesicField& f, int fi, int s, double e[3]) {
   const Face& F = m.F[fi];
-  double e[3];
   for (int k = 0; k < 3; ++k) {
     if (f.vertex_seed[F[k]] == s) {
       e[k] = f.distance[F[k]];
@@ -100,7 +101,44 @@ double seed_at_barycentre(const Mesh& m, const GeodesicField& f, int fi, int s) 
     for (int j = 0; j < 3; ++j)
       if (f.vertex_seed[F[j]] == s) e[k] = std::min(e[k], extend(f.method, m, f, s, F[j], F[k]));
   }
+}
+
+// Interpolated distance of seed s at the barycentre of face fi: mean over the three corners of d_s.
+double seed_at_barycentre(const Mesh& m, const GeodesicField& f, int fi, int s) {
+  double e[3];
+  seed_corner_distances(m, f, fi, s, e);
   return sum3_sorted(e[0], e[1], e[2]) / 3.0;
+}
+
+// The point of face fi where the three seeds' linearly interpolated distances are equal (barycentric, in the
+// face's corner order): w with Σ w = 1 and Σ w_k (d_a − d_b)_k = Σ w_k (d_a − d_c)_k = 0. Returns false when
+// the system is singular or a distance is unknown; `outside` receives how far w is outside the face (0 inside).
+bool equidistant_point(const Mesh& m, const GeodesicField& f, int fi, const std::array<int, 3>& seeds, Vec3& w, double& outside) {
+  double e[3][3];
+  for (int i = 0; i < 3; ++i) {
+    seed_corner_distances(m, f, fi, seeds[i], e[i]);
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(e[i][k])) return false;
+  }
+  // Solved with the corners in position order (order[j] = corner slot), so that the rounding does not depend on
+  // the face's corner rotation or on vertex indices (the `reorder` attack).
+  std::array<int, 3> order{0, 1, 2};
+  const Face& F = m.F[fi];
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return lex_less(m.V[F[a]], m.V[F[b]]); });
+  Eigen::Matrix3d A;
+  for (int j = 0; j < 3; ++j) {
+    const int k = order[j];
+    A(0, j) = e[0][k] - e[1][k];
+    A(1, j) = e[0][k] - e[2][k];
+    A(2, j) = 1.0;
+  }
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+  if (!lu.isInvertible()) return false;
+  const Vec3 ws = lu.solve(Vec3(0, 0, 1));
+  if (!ws.allFinite()) return false;
+  for (int j = 0; j < 3; ++j) w[order[j]] = ws[j];
+  outside = std::max(0.0, -w.minCoeff());
+  return true;
 }
 
 void label_faces(const Mesh& m, GeodesicField& f) {
@@ -442,12 +480,42 @@ std::vector<VoronoiVertex> voronoi_vertices(const Mesh& m, const GeodesicField& 
         if (x.spread < y.spread || (x.spread == y.spread && x.face < y.face)) it->second = a;
       }
     }
+    // Each junction's equidistant point: where the three seeds' interpolated distances are equal, in the junction
+    // face that holds it (or lies nearest to holding it; ties by spread, then face index).
+    std::map<std::size_t, std::size_t> exact;  // root → member whose face holds the equidistant point
+    std::map<std::size_t, std::pair<double, Vec3>> exact_w;
+    for (std::size_t a = 0; a < g; ++a) {
+      Vec3 w;
+      double outside = 0;
+      if (!equidistant_point(m, field, cands[i + a].face, cands[i + a].seeds, w, outside)) continue;
+      const std::size_t r = find(a);
+      auto it = exact.find(r);
+      const bool better = it == exact.end() || outside < exact_w[r].first ||
+                          (outside == exact_w[r].first && (cands[i + a].spread < cands[i + it->second].spread ||
+                                                           (cands[i + a].spread == cands[i + it->second].spread &&
+                                                            cands[i + a].face < cands[i + it->second].face)));
+      if (better) {
+        exact[r] = a;
+        exact_w[r] = {outside, w};
+      }
+    }
     for (const auto& [r, a] : rep) {
       const Cand& c = cands[i + a];
       const Face& F = m.F[c.face];
       Vec3 p[3] = {m.V[F[0]], m.V[F[1]], m.V[F[2]]};
       std::sort(p, p + 3, lex_less);
-      out.push_back({c.face, ((p[0] + p[1]) + p[2]) / 3.0, c.seeds, c.radius});
+      VoronoiVertex v{c.face, ((p[0] + p[1]) + p[2]) / 3.0, c.seeds, c.radius, {c.face, Vec3::Constant(1.0 / 3.0)}};
+      auto it = exact.find(r);
+      if (it != exact.end() && exact_w[r].first <= kVoronoiOutside) {
+        const Face& G = m.F[cands[i + it->second].face];
+        Vec3 w = exact_w[r].second.cwiseMax(0.0);
+        // Normalised in corner position order (index-free rounding, as in equidistant_point).
+        std::array<int, 3> order{0, 1, 2};
+        std::sort(order.begin(), order.end(), [&](int x, int y) { return lex_less(m.V[G[x]], m.V[G[y]]); });
+        w /= (w[order[0]] + w[order[1]]) + w[order[2]];
+        v.equidistant = {cands[i + it->second].face, w};
+      }
+      out.push_back(v);
     }
     i = j;
   }

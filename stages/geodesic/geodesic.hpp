@@ -142,11 +142,18 @@ GeodesicField dijkstra(const Mesh& m, const Topology& t, const std::vector<Surfa
 // jagged junction can produce 3 of them, by Sperner's lemma an odd number with orientation) are one
 // Voronoi vertex, represented by the face where the three seeds' interpolated distances at the barycentre
 // are closest (smallest max − min; ties by face index).
+//
+// Beside it, `equidistant`: the point of the junction where the three seeds' distances, interpolated linearly
+// over a face, are equal (in the junction face that holds it, or nearly — within kVoronoiOutside in barycentric
+// units —, clamped into it; else the barycentre above). It moves continuously with the surface, where the
+// barycentre jumps by a face under any re-sampling (PartitionOptions::clip_circles centres the circles there).
+inline constexpr double kVoronoiOutside = 0.25;
 struct VoronoiVertex {
   int face = -1;
   Vec3 position{Vec3::Zero()};   // barycentre of `face`
   std::array<int, 3> seeds{};    // the three seed indices, ascending
   double radius = 0;             // mean of the three seeds' interpolated distances at the barycentre
+  SurfacePoint equidistant;      // see above
 };
 // Voronoi vertices, sorted by (seeds, position lexicographic), hence in an order independent of the indexing.
 // Faces touching an unreached vertex are ignored. On a closed genus-0 surface with k well-spread seeds there are

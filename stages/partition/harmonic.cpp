@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
+#include <numeric>
 #include <numbers>
 #include <stdexcept>
 
@@ -276,13 +278,127 @@ DiskMap harmonic_triangle_map(const Mesh& m, std::vector<int> faces, const std::
   return harmonic_map_core(m, std::move(faces), o, &corners, &corner_uv);
 }
 
+DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<int> inner, const std::vector<double>& dist,
+                                  double R, const HarmonicOptions& o) {
+  DiskMap fail;
+  auto failed = [&](const char* why) {
+    fail.reason = why;
+    return fail;
+  };
+  std::sort(inner.begin(), inner.end());
+  inner.erase(std::unique(inner.begin(), inner.end()), inner.end());
+  if (inner.empty()) throw std::invalid_argument("harmonic_clipped_disk_map: empty patch");
+  if (dist.size() != m.nv()) throw std::invalid_argument("harmonic_clipped_disk_map: distance field does not match the mesh");
+  std::vector<char> is_inner(m.nf(), 0), vin(m.nv(), 0);
+  for (int f : inner) {
+    if (f < 0 || static_cast<std::size_t>(f) >= m.nf()) throw std::invalid_argument("harmonic_clipped_disk_map: face out of range");
+    is_inner[f] = 1;
+    for (int c : m.F[f]) vin[c] = 1;
+  }
+  // The ring: faces outside `inner` touching one of its vertices. Each must have its inside corners (vertices of
+  // `inner`) at distance ≤ R and its other corners at a known distance > R, so the isoline crosses exactly
+  // the edges joining the two kinds.
+  std::vector<int> patch = inner;
+  for (int v = 0; v < static_cast<int>(m.nv()); ++v) {
+    if (!vin[v]) continue;
+    if (!(dist[v] <= R)) return failed("clipped disk: a vertex of the patch lies outside the circle");
+    for (int i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i)
+      if (!is_inner[t.vf[i]]) patch.push_back(t.vf[i]);
+  }
+  std::sort(patch.begin(), patch.end());
+  patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
+  // Local mesh: the patch's vertices, then the rim points (one per crossed edge), and the faces in mesh-face
+  // order, each ring face replaced by its inside piece(s).
+  Mesh L;
+  std::vector<int> vsrc;      // local vertex → mesh vertex, −1 for a rim point
+  std::vector<EdgePoint> es;  // rim point of each local vertex
+  std::vector<int> local_of(m.nv(), -1);
+  for (int v = 0; v < static_cast<int>(m.nv()); ++v)
+    if (vin[v]) {
+      local_of[v] = static_cast<int>(L.V.size());
+      L.V.push_back(m.V[v]);
+      vsrc.push_back(v);
+      es.push_back({});
+    }
+  std::map<std::pair<int, int>, int> rim;  // (inside, outside) mesh vertices → local vertex
+  auto rim_point = [&](int in, int out) {
+    auto it = rim.find({in, out});
+    if (it != rim.end()) return it->second;
+    // The crossing of dist = R on the edge, linear in the distances; kept off the inside vertex itself (a
+    // vertex just on the circle) so that no piece is degenerate.
+    const double tt = std::clamp((R - dist[in]) / (dist[out] - dist[in]), 1e-3, 1.0);
+    const int id = static_cast<int>(L.V.size());
+    L.V.push_back((1 - tt) * m.V[in] + tt * m.V[out]);
+    vsrc.push_back(-1);
+    es.push_back({in, out, tt});
+    rim[{in, out}] = id;
+    return id;
+  };
+  std::vector<int> parent;
+  for (int f : patch) {
+    const Face& F = m.F[f];
+    if (is_inner[f]) {
+      L.F.push_back({local_of[F[0]], local_of[F[1]], local_of[F[2]]});
+      parent.push_back(f);
+      continue;
+    }
+    int nin = 0;
+    for (int c : F) {
+      if (vin[c]) ++nin;
+      else if (!(std::isfinite(dist[c]) && dist[c] > R)) return failed("clipped disk: a ring corner has no distance beyond the circle");
+    }
+    if (nin == 3) return failed("clipped disk: a face with every corner in the patch is not in it");
+    // Rotate so that corner k is the first inside one after an outside one (orientation kept).
+    int k = 0;
+    while (!(vin[F[k]] && !vin[F[(k + 2) % 3]])) ++k;
+    const int a = F[k], b = F[(k + 1) % 3], c = F[(k + 2) % 3];
+    if (nin == 1) {  // a inside: the triangle a, x(a, b), x(a, c)
+      L.F.push_back({local_of[a], rim_point(a, b), rim_point(a, c)});
+      parent.push_back(f);
+      continue;
+    }
+    // a, b inside, c outside: the quadrilateral a, b, x(b, c), x(a, c), split along its shorter diagonal.
+    const int xb = rim_point(b, c), xa = rim_point(a, c);
+    const double d1 = (L.V[xb] - m.V[a]).squaredNorm(), d2 = (L.V[xa] - m.V[b]).squaredNorm();
+    if (d1 <= d2) {
+      L.F.push_back({local_of[a], local_of[b], xb});
+      L.F.push_back({local_of[a], xb, xa});
+    } else {
+      L.F.push_back({local_of[a], local_of[b], xa});
+      L.F.push_back({local_of[b], xb, xa});
+    }
+    parent.push_back(f);
+    parent.push_back(f);
+  }
+  std::vector<int> all(L.F.size());
+  std::iota(all.begin(), all.end(), 0);
+  DiskMap d = harmonic_disk_map(L, all, o);
+  if (!d.ok) return failed("clipped disk: the pieces do not make a disk");
+  if (d.boundary_loops != 1) return failed("clipped disk: more than one boundary loop");
+  // Back to the mesh: local faces keep their order (ascending local index = ascending parent face).
+  for (auto& f : d.faces) f = parent[f];
+  d.edge_points.assign(d.vertices.size(), EdgePoint{});
+  bool any = false;
+  for (auto& v : d.vertices) {
+    const std::size_t i = static_cast<std::size_t>(&v - d.vertices.data());
+    const int lv = v;
+    v = vsrc[lv];
+    if (v < 0) {
+      d.edge_points[i] = es[lv];
+      any = true;
+    }
+  }
+  if (!any) d.edge_points.clear();
+  return d;
+}
+
 std::vector<Eigen::Vector2d> face_singular_values(const Mesh& m, const DiskMap& d) {
   std::vector<Eigen::Vector2d> out(d.local_faces.size(), Eigen::Vector2d::Zero());
   if (!d.ok) return out;
   double a3 = 0, auv = 0;
   for (const Face& f0 : d.local_faces) {
     const Face f = canonical(f0);
-    const Vec3 p0 = m.V[d.vertices[f[0]]], p1 = m.V[d.vertices[f[1]]], p2 = m.V[d.vertices[f[2]]];
+    const Vec3 p0 = d.point(m, f[0]), p1 = d.point(m, f[1]), p2 = d.point(m, f[2]);
     a3 += 0.5 * (p1 - p0).cross(p2 - p0).norm();
     const Eigen::Vector2d e1 = d.uv[f[1]] - d.uv[f[0]], e2 = d.uv[f[2]] - d.uv[f[0]];
     auv += 0.5 * std::abs(e1.x() * e2.y() - e1.y() * e2.x());
@@ -290,7 +406,7 @@ std::vector<Eigen::Vector2d> face_singular_values(const Mesh& m, const DiskMap& 
   const double s = auv > 0 ? std::sqrt(a3 / auv) : 1.0;
   for (std::size_t i = 0; i < d.local_faces.size(); ++i) {
     const Face f = canonical(d.local_faces[i]);
-    const Vec3 p0 = m.V[d.vertices[f[0]]], e1 = m.V[d.vertices[f[1]]] - p0, e2 = m.V[d.vertices[f[2]]] - p0;
+    const Vec3 p0 = d.point(m, f[0]), e1 = d.point(m, f[1]) - p0, e2 = d.point(m, f[2]) - p0;
     const double l1 = e1.norm();
     const double cr = e1.cross(e2).norm();
     if (l1 <= 0 || cr <= 0) continue;

@@ -13,6 +13,7 @@
 // Eigen SimplicialLDLT on a matrix assembled in an order fixed by vertex positions (local vertices are sorted
 // lexicographically by position), so relabelling the mesh gives bit-identical uv.
 #include "mesh/mesh.hpp"
+#include "mesh/topology.hpp"
 
 #include <Eigen/Core>
 
@@ -30,23 +31,56 @@ struct HarmonicOptions {
   double min_weight = 1e-3;
 };
 
+// A point of a mesh edge: (1 − t)·V[a] + t·V[b] (the local vertices of a clipped disk map on its rim).
+struct EdgePoint {
+  int a = -1, b = -1;
+  double t = 0;
+};
+
 struct DiskMap {
   bool ok = false;           // false: not a disk with holes (handles, pinched boundary, no boundary); uv empty
   std::string reason;        // why not ok
-  std::vector<int> vertices; // local → mesh vertex, sorted by position
-  std::vector<int> faces;    // mesh faces of the patch (as given, sorted ascending)
+  std::vector<int> vertices; // local → mesh vertex, sorted by position; −1: a point on a mesh edge (edge_points)
+  std::vector<EdgePoint> edge_points;  // per local vertex where vertices[i] < 0 (empty for an unclipped map)
+  std::vector<int> faces;    // mesh faces of the patch (as given, sorted ascending; a clipped face once per piece)
   std::vector<Face> local_faces;            // per face, local vertex indices (mesh corner order)
   std::vector<Eigen::Vector2d> uv;          // per local vertex, in the closed unit disk
   int boundary_loops = 0;    // 1 for a disk; > 1 when mesh holes lie inside the patch
   int flipped = 0;           // faces with uv signed area ≤ 0 (0 ⇔ bijective, the boundary being convex)
   int degenerate = 0;        // triangle maps only: boundary "ears" (3 vertices on one side), zero uv area
   bool bijective() const { return ok && flipped == 0; }
+  // The surface point of local vertex i (a mesh vertex or a point of a mesh edge).
+  Vec3 point(const Mesh& m, int i) const {
+    const int v = vertices[static_cast<std::size_t>(i)];
+    if (v >= 0) return m.V[static_cast<std::size_t>(v)];
+    const EdgePoint& e = edge_points[static_cast<std::size_t>(i)];
+    return (1 - e.t) * m.V[static_cast<std::size_t>(e.a)] + e.t * m.V[static_cast<std::size_t>(e.b)];
+  }
+  // Whether local face i is a piece of a face cut by the rim (it has a vertex on a mesh edge).
+  bool clipped_face(std::size_t i) const {
+    for (int c : local_faces[i])
+      if (vertices[static_cast<std::size_t>(c)] < 0) return true;
+    return false;
+  }
 };
 
 // Maps the mesh faces `faces` (a connected patch) to the unit disk. Returns ok = false (with a reason) when
 // the patch has genus > 0, a vertex with two boundary fans, or no boundary; throws std::invalid_argument on
 // out-of-range faces and std::runtime_error if the sparse factorisation fails.
 DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicOptions& o = {});
+
+// The geodesic disk {dist ≤ R} cut exactly at its rim and mapped to the unit disk like harmonic_disk_map.
+// `inner`: the faces with every corner inside (one connected patch, one boundary loop); `dist`: the distance
+// from the disk's centre at every vertex of `inner` and of the faces around it. The faces outside `inner` that
+// touch one of its vertices are clipped along the isoline dist = R (linear on their edges: a triangle or a
+// quadrilateral piece, split along its shorter diagonal), so the boundary that goes onto the unit circle is the
+// geodesic circle itself, not the zig-zag of whole faces inside it, which moved with every re-sampling of the
+// surface (and the whole map with it: Head, midpoint subdivision, lattice moved by 0.03–0.2 % of the diagonal
+// with the very same seeds). ok = false (with a reason) when that ring is not clean (a distance unknown, a face
+// with all corners inside the patch but not in it, pieces that do not make a disk); the caller then keeps the
+// unclipped map.
+DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<int> inner, const std::vector<double>& dist,
+                                  double R, const HarmonicOptions& o = {});
 
 // Harmonic map of a topological disk (faces) onto the equilateral triangle inscribed in the unit circle
 // (vertices at angles 90°, 210°, 330°, counter-clockwise): the three mesh vertices `corners` (on the outer

@@ -129,18 +129,21 @@ PatchWork build_patch(const Mesh& m, const Topology& t, const std::vector<geo::S
   Patch& P = w.patch;
   P.seeds = vv.seeds;
   P.centroid_face = vv.face;
-  const geo::SurfacePoint c{vv.face, Vec3::Constant(1.0 / 3.0)};
+  // The chapter's centre is the junction face's barycentre; a clipped circle is centred at the equidistant point
+  // instead, which does not jump by a face when the surface is re-sampled.
+  const geo::SurfacePoint c = o.clip_circles ? vv.equidistant : geo::SurfacePoint{vv.face, Vec3::Constant(1.0 / 3.0)};
   double R = std::max(o.circle_margin, 1.01) * std::max(vv.radius, 1e-12);
   double seed_dist = 0;
   bool have_seed_dist = false;
   for (int attempt = 0; attempt < 10; ++attempt) {
     geo::GeodesicOptions go = o.geodesic;
-    go.max_distance = R;
+    // A little beyond R when the circle is clipped: the rim needs the distance at the first vertex outside.
+    go.max_distance = o.clip_circles ? 1.25 * R : R;
     const geo::GeodesicField f = geo::propagate(m, t, {c}, go);
-    // Faces inside the circle, component of the centroid's face.
+    // Faces inside the circle, component of the centre's face.
     std::vector<char> in(m.nf(), 0), mark(m.nf(), 0);
-    std::vector<int> comp{vv.face}, stack{vv.face};
-    mark[vv.face] = 1;
+    std::vector<int> comp{c.face}, stack{c.face};
+    mark[c.face] = 1;
     auto inside = [&](int g) {
       for (int k = 0; k < 3; ++k)
         if (!(f.distance[m.F[g][k]] <= R)) return false;
@@ -185,8 +188,13 @@ PatchWork build_patch(const Mesh& m, const Topology& t, const std::vector<geo::S
       R = std::max(Rmin, 0.85 * R);
       continue;
     }
+    const bool of_filled = d.ok;
     if (!d.ok) d = harmonic_disk_map(m, comp, o.harmonic);
     if (!d.ok) return w;
+    if (o.clip_circles && of_filled && d.boundary_loops == 1) {
+      DiskMap clipped = harmonic_clipped_disk_map(m, t, filled, f.distance, R, o.harmonic);
+      if (clipped.bijective()) d = std::move(clipped);
+    }
     P.disk = std::move(d);
     P.radius = R;
     break;
@@ -209,6 +217,8 @@ PatchWork build_patch(const Mesh& m, const Topology& t, const std::vector<geo::S
   const std::vector<Eigen::Vector2d> sv = face_singular_values(m, d);
   const Eigen::Vector2d &a = P.corners[P.corner[0]], &b = P.corners[P.corner[1]], &cc = P.corners[P.corner[2]];
   for (std::size_t i = 0; i < d.faces.size(); ++i) {
+    // The pieces of the faces cut by the rim (clip_circles) are not claimed: claims are as without clipping.
+    if (d.clipped_face(i)) continue;
     const Face& L = d.local_faces[i];
     const auto sl = canonical_slots(L);
     const Eigen::Vector2d u = (d.uv[L[sl[0]]] + d.uv[L[sl[1]]] + d.uv[L[sl[2]]]) / 3.0;
@@ -259,9 +269,9 @@ struct Attempt {
 };
 
 // Circle patches already built in an earlier coverage round: a patch is a function of its Voronoi vertex
-// (face, seed triple, radius) and of those seeds' positions only, and adding a virtual seed leaves the Voronoi
+// (face, seed triple, radius, equidistant point) and of those seeds' positions only, and adding a virtual seed leaves the Voronoi
 // vertices away from it bit-identical, so they are reused instead of recomputed.
-using PatchKey = std::tuple<int, int, int, int, double>;
+using PatchKey = std::tuple<int, int, int, int, double, int, double, double, double>;
 using PatchCache = std::map<PatchKey, PatchWork>;
 }  // namespace
 
@@ -273,7 +283,10 @@ PartitionCache::~PartitionCache() = default;
 
 namespace {
 
-PatchKey key_of(const geo::VoronoiVertex& v) { return {v.face, v.seeds[0], v.seeds[1], v.seeds[2], v.radius}; }
+PatchKey key_of(const geo::VoronoiVertex& v) {
+  return {v.face, v.seeds[0], v.seeds[1], v.seeds[2], v.radius, v.equidistant.face, v.equidistant.barycentric[0],
+          v.equidistant.barycentric[1], v.equidistant.barycentric[2]};
+}
 
 Attempt run_once(const Mesh& m, const Topology& t, const std::vector<geo::SurfacePoint>& seeds,
                  const PartitionOptions& o, PatchCache& cache) {
@@ -784,7 +797,7 @@ Vec3 map_to_surface(const Mesh& m, const DiskMap& d, const UVLocator& loc, const
   const Face& L = d.local_faces[lf];
   const auto sl = canonical_slots(L);
   Vec3 x = Vec3::Zero();
-  for (int j : sl) x += b[j] * m.V[d.vertices[L[j]]];
+  for (int j : sl) x += b[j] * d.point(m, L[j]);
   return x;
 }
 

@@ -79,6 +79,12 @@ struct PartitionOptions {
   // Drop remnant curved triangles (a few faces left after merging that lie farther from one of their seeds than
   // they are wide); their faces join the nearest patches.
   bool drop_remnants = true;
+  // Cut each circle patch exactly at its geodesic circle (harmonic_clipped_disk_map), centred at the Voronoi
+  // vertex's equidistant point, instead of keeping the whole faces within the circle around the junction face's
+  // barycentre (§8.3.2): the circle map — and with triangle_maps = false the lattice — then follows the
+  // surface, not its sampling (Head, midpoint subdivision, the same seeds: lattice motion median 0.068 → 0.025 %
+  // of the diagonal). Off by default: the chapter's construction.
+  bool clip_circles = false;
   HarmonicOptions harmonic;           // cotangent weight clamp of the disk maps
   geodesic::GeodesicOptions geodesic; // front method (max_distance is ignored: set per patch)
 };

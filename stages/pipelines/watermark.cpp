@@ -79,17 +79,17 @@ engine::PipelineDecl watermark_pipeline() {
                      .cost = 60.0});
   auto marked = [](const NodeInputs& in) -> const Mesh& { return in.get<Embedded>("embed").e.mesh; };
   p.nodes.push_back(attack_node("embed", marked));
-  // The detector's seeds come from the smoothed copy of the attacked mesh (WatermarkOptions::sync_smoothing),
-  // exactly as watermark::detect finds them; same connectivity, so they refer to the attacked mesh's faces.
+  // The detector's seeds come from the smoothed copy of the attacked mesh (watermark::sync_surface), exactly as
+  // watermark::detect finds them; same connectivity, so they refer to the attacked mesh's faces.
   p.nodes.push_back({.name = "att_smooth",
                      .inputs = {"attack"},
                      .scope = engine::kAttack,
-                     .params = {"watermark.sync_smoothing"},
+                     .params = {"watermark.sync_smoothing", "watermark.sync_fairing"},
                      .run = engine::typed([](const NodeContext& c, const NodeInputs& in) {
-                       auto so = watermark::WatermarkOptions{}.sync_smoothing;  // λ, μ: the scheme's
-                       so.iterations = static_cast<int>(c.params.integer("watermark.sync_smoothing"));
-                       const Mesh& m = in.get<attacks::AttackResult>("attack").mesh;
-                       return so.iterations > 0 ? attacks::smoothing(m, so).mesh : m;
+                       watermark::WatermarkOptions o;  // λ, μ and the fairing steps: the scheme's
+                       o.sync_smoothing.iterations = static_cast<int>(c.params.integer("watermark.sync_smoothing"));
+                       o.sync_fairing.wavelength_percent = c.params.number("watermark.sync_fairing");
+                       return watermark::sync_surface(in.get<attacks::AttackResult>("attack").mesh, o);
                      }),
                      .cost = 0.5});
   auto smoothed = [](const NodeInputs& in) -> const Mesh& { return in.get<Mesh>("att_smooth"); };

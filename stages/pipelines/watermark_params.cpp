@@ -33,6 +33,8 @@ std::vector<ParamSpec> watermark_params() {
        "marked lattices to the original vertices: least_squares or interpolate", {}, {}, {"least_squares", "interpolate"}},
       {"watermark.sync_smoothing", Kind::integer, static_cast<long long>(d.sync_smoothing.iterations),
        "Taubin iterations of the copy the seeds and partition are computed on (0: the mesh itself)", 0.0, 10000.0, {}},
+      {"watermark.sync_fairing", Kind::number, d.sync_fairing.wavelength_percent,
+       "instead of the Taubin copy (when > 0): implicit fairing halving this wavelength, % of the diagonal", 0.0, 100.0, {}},
       {"watermark.iterations", Kind::integer, static_cast<long long>(d.mark.iterations),
        "correction rounds of the normal-only displacement per patch", 1.0, 1000.0, {}},
       {"watermark.rounds", Kind::integer, static_cast<long long>(d.rounds), "embed -> blind detect -> re-embed rounds", 1.0, 20.0, {}},
@@ -40,10 +42,14 @@ std::vector<ParamSpec> watermark_params() {
        {}, {}, {"combinatorial", "normalized"}},
       {"watermark.detect_agreement", Kind::number, d.detect_agreement,
        "mean patch agreement from which a watermark is declared present", 0.0, 1.0, {}},
+      {"watermark.soft_votes", Kind::boolean, d.soft_votes,
+       "vote across patches with the soft sums (distance of each triplet to its cell border) instead of hard bits", {}, {}, {}},
       {"partition.circle_margin", Kind::number, d.partition.circle_margin,
        "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
       {"partition.virtual_rounds", Kind::integer, static_cast<long long>(d.partition.max_virtual_rounds),
        "rounds adding a virtual seed in the largest uncovered region", 0.0, 100.0, {}},
+      {"partition.clip_circles", Kind::boolean, d.partition.clip_circles,
+       "cut each circle patch exactly at its geodesic circle (a lattice that follows the surface, not its sampling)", {}, {}, {}},
       {"partition.drop_remnants", Kind::boolean, d.partition.drop_remnants,
        "drop curved triangles left as remnants by the merge (faces farther from a seed than they are wide)", {}, {}, {}},
   };
@@ -64,13 +70,16 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.mark.edge_guard = p.number("watermark.edge_guard");
   o.transfer = p.string("watermark.transfer") == "interpolate" ? watermark::Transfer::kInterpolate : watermark::Transfer::kLeastSquares;
   o.sync_smoothing.iterations = static_cast<int>(p.integer("watermark.sync_smoothing"));
+  o.sync_fairing.wavelength_percent = p.number("watermark.sync_fairing");
   o.mark.iterations = static_cast<int>(p.integer("watermark.iterations"));
   o.rounds = static_cast<int>(p.integer("watermark.rounds"));
   o.laplacian = p.string("watermark.laplacian") == "normalized" ? spectral::Laplacian::kNormalized : spectral::Laplacian::kCombinatorial;
   o.detect_agreement = p.number("watermark.detect_agreement");
+  o.soft_votes = p.boolean("watermark.soft_votes");
   o.partition.circle_margin = p.number("partition.circle_margin");
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));
   o.partition.drop_remnants = p.boolean("partition.drop_remnants");
+  o.partition.clip_circles = p.boolean("partition.clip_circles");
   return o;
 }
 

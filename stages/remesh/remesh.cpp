@@ -101,11 +101,11 @@ std::vector<Vec3> side_polyline_points(const Mesh& m, const partition::DiskMap& 
     while (j + 2 < run.size() && tau_of(run[j + 1]) <= tau) ++j;
     const double t0 = tau_of(run[j]), t1 = tau_of(run[j + 1]);
     const double w = t1 > t0 ? std::clamp((tau - t0) / (t1 - t0), 0.0, 1.0) : 0.0;
-    out[st] = (1 - w) * m.V[d.vertices[run[j]]] + w * m.V[d.vertices[run[j + 1]]];
+    out[st] = (1 - w) * d.point(m, run[j]) + w * d.point(m, run[j + 1]);
   }
   // The run's ends are the interface's end vertices exactly (τ = 0 and 1 up to rounding).
-  out[0] = m.V[d.vertices[run.front()]];
-  out[n] = m.V[d.vertices[run.back()]];
+  out[0] = d.point(m, run.front());
+  out[n] = d.point(m, run.back());
   return out;
 }
 
@@ -345,6 +345,7 @@ std::vector<RemeshedPatch> remesh(const Mesh& m, const partition::Partition& p, 
         const double wb = (u.x() * (c2 - c0).y() - u.y() * (c2 - c0).x()) / area;
         const double wc = ((c1 - c0).x() * u.y() - (c1 - c0).y() * u.x()) / area;
         if (!P.triangle_map && (wb < 0 || wc < 0 || wb + wc > 1)) continue;
+        if (P.disk.vertices[v] < 0) continue;  // a rim point of a clipped circle map, not an original vertex
         originals.push_back(m.V[P.disk.vertices[v]]);
       }
       R.from_surface = std::sqrt(target.max_distance2(originals));

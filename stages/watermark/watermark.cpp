@@ -59,10 +59,14 @@ void lattice_weights(double a, double b, int n, std::array<int, 3>& idx, Vec3& w
 
 }  // namespace
 
+Mesh sync_surface(const Mesh& m, const WatermarkOptions& o) {
+  if (o.sync_fairing.wavelength_percent > 0) return implicit_fairing(m, o.sync_fairing);
+  if (o.sync_smoothing.iterations > 0) return attacks::smoothing(m, o.sync_smoothing).mesh;
+  return m;
+}
+
 std::vector<umbilics::Umbilic> sync_seeds(const Mesh& canonical, const WatermarkOptions& o) {
-  if (o.sync_smoothing.iterations > 0)
-    return umbilics::detect_robust_umbilics(attacks::smoothing(canonical, o.sync_smoothing).mesh, o.features).selected;
-  return umbilics::detect_robust_umbilics(canonical, o.features).selected;
+  return umbilics::detect_robust_umbilics(sync_surface(canonical, o), o.features).selected;
 }
 
 std::uint64_t key_from_string(const std::string& key) { return hash_string(key); }
@@ -75,8 +79,7 @@ std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
 }
 
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds, const WatermarkOptions& o) {
-  const Mesh smoothed = o.sync_smoothing.iterations > 0 ? attacks::smoothing(m, o.sync_smoothing).mesh : Mesh{};
-  const Mesh& geo = o.sync_smoothing.iterations > 0 ? smoothed : m;
+  const Mesh geo = sync_surface(m, o);
   Synchronized s;
   s.seeds = std::move(seeds);
   std::vector<geodesic::SurfacePoint> points;
@@ -101,7 +104,8 @@ Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics:
   return s;
 }
 
-std::vector<std::uint8_t> weighted_majority(const std::vector<spectral::PatchVote>& votes, int bits, std::vector<double>* tally) {
+std::vector<std::uint8_t> weighted_majority(const std::vector<spectral::PatchVote>& votes, int bits, std::vector<double>* tally,
+                                            bool soft_votes) {
   const auto B = static_cast<std::size_t>(std::max(bits, 0));
   std::vector<double> soft(B, 0.0), count(B, 0.0), weight(votes.size(), 1.0);
   for (const auto& v : votes)
@@ -110,7 +114,7 @@ std::vector<std::uint8_t> weighted_majority(const std::vector<spectral::PatchVot
   for (int round = 0; round < 4; ++round) {  // plain majority, then three re-weighted rounds
     std::fill(count.begin(), count.end(), 0.0);
     for (std::size_t k = 0; k < votes.size(); ++k)
-      for (std::size_t b = 0; b < B; ++b) count[b] += weight[k] * (votes[k].bits.at(b) ? 1.0 : -1.0);
+      for (std::size_t b = 0; b < B; ++b) count[b] += weight[k] * (soft_votes ? votes[k].sum.at(b) : votes[k].bits.at(b) ? 1.0 : -1.0);
     for (std::size_t b = 0; b < B; ++b) out[b] = count[b] > 0 || (count[b] == 0 && soft[b] > 0);
     for (std::size_t k = 0; k < votes.size(); ++k) {
       const double a = std::max(0.0, 1 - 2 * spectral::bit_error_rate(votes[k].bits, out));
@@ -139,7 +143,7 @@ Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, 
       d.patches[k].bits = votes[k].bits;
     }
   });
-  d.bits = weighted_majority(votes, o.payload_bits, &d.votes);
+  d.bits = weighted_majority(votes, o.payload_bits, &d.votes, o.soft_votes);
   for (auto& pr : d.patches) {
     pr.agreement = 1 - 2 * spectral::bit_error_rate(pr.bits, d.bits);
     d.agreement += pr.agreement;
@@ -202,6 +206,7 @@ std::vector<Vec3> transfer_interpolate(const Mesh& m, const Synchronized& s, con
         nl += w[j] * ln[idx[j]];
       }
       const int v = P.disk.vertices[lv];
+      if (v < 0) continue;  // a rim point of a clipped circle map: no vertex to move
       const double nn = nl.norm();
       if (nn == 0) continue;
       nl /= nn;
@@ -244,8 +249,16 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
       if (lf < 0) continue;
       const int row = static_cast<int>(rhs.size());
       for (int j = 0; j < 3; ++j) {
-        const int v = P.disk.vertices[P.disk.local_faces[lf][j]];
-        rows.emplace_back(row, v, w[j] * normals[v].dot(ln[q]));
+        const int lv = P.disk.local_faces[lf][j];
+        const int v = P.disk.vertices[lv];
+        if (v >= 0) {
+          rows.emplace_back(row, v, w[j] * normals[v].dot(ln[q]));
+          continue;
+        }
+        // A rim point of a clipped circle map: the mix of its edge's two vertices.
+        const partition::EdgePoint& e = P.disk.edge_points[lv];
+        rows.emplace_back(row, e.a, (1 - e.t) * w[j] * normals[e.a].dot(ln[q]));
+        rows.emplace_back(row, e.b, e.t * w[j] * normals[e.b].dot(ln[q]));
       }
       rhs.push_back((marked[k][q] - L.V[q]).dot(ln[q]));
     }

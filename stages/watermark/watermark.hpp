@@ -33,6 +33,7 @@
 //  * Everything runs on the mesh in canonical order (mesh.hpp: canonical_order), so the result does not
 //    depend on the vertex and face order of the input (the `reorder` attack changes no bit).
 #include "attacks/attacks.hpp"
+#include "mesh/fairing.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/topology.hpp"
 #include "partition/partition.hpp"
@@ -79,9 +80,19 @@ struct WatermarkOptions {
     s.taubin_mu = -0.53;
     return s;
   }();
+  // ... or, when its wavelength is > 0, by implicit fairing (mesh/fairing.hpp), which replaces the Taubin
+  // sweeps: their reach is a number of edges, so a re-sampled copy of the same surface (midpoint subdivision
+  // of Head: not one point moved) was smoothed less and gave other seeds (median 0.68 % of the diagonal away,
+  // 21 of 24 patches lost); the fairing damps one surface wavelength whatever the sampling.
+  FairingOptions sync_fairing;
   // Geodesic Delaunay partition. The watermark uses the circle-map construction (triangle_maps = false): its
   // lattice moves ~3× less when the seeds move by 0.2 % of the diagonal (horse: median 0.16 % against 0.45 %),
-  // and re-synchronisation is what the detector needs.
+  // and re-synchronisation is what the detector needs. Cutting its circles at the geodesic circle
+  // (partition.clip_circles) makes a re-sampling of the same surface move the lattices 3× less (Head, midpoint
+  // subdivision, same seeds: median 0.068 → 0.025 % of the diagonal) and the blind detector read Horse and
+  // Head after noise of 0.02 % and Horse after 5 smoothing iterations (configs/sweep_sync.yaml); but without
+  // attack it reads the payload on only 11 of the 17 closed meshes of configs/watermark_closed.yaml (camel,
+  // hand, elephant, man, fandisk, fertility one to three bits off), so it stays off by default.
   partition::PartitionOptions partition = [] {
     partition::PartitionOptions p;
     p.triangle_maps = false;
@@ -109,6 +120,8 @@ struct WatermarkOptions {
   // A watermark is declared present when the patches' mean agreement with the decoded payload reaches this
   // (1 = every patch reads the same payload; ≈ 1/√patches on an unmarked mesh).
   double detect_agreement = 0.75;
+  // The vote across patches on the soft sums rather than on each patch's hard bits (weighted_majority).
+  bool soft_votes = false;
 };
 
 // The detector's view of a mesh: seeds, partition and the remeshed curved triangles.
@@ -119,6 +132,8 @@ struct Synchronized {
 };
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds,
                          const WatermarkOptions& o);
+// The surface the detector synchronises on: m faired (sync_fairing) or Taubin-smoothed (sync_smoothing), or m.
+Mesh sync_surface(const Mesh& m, const WatermarkOptions& o);
 // The detector's seeds of a mesh (in canonical order): the selected umbilics of its smoothed copy
 // (sync_smoothing), with the watermark's feature options.
 std::vector<umbilics::Umbilic> sync_seeds(const Mesh& canonical, const WatermarkOptions& o);
@@ -147,8 +162,10 @@ struct Detection {
 // rebuilt from other seeds than the embedder's reads noise (agreement ≈ 0 ± 1/√bits), a synchronised one the
 // payload (≈ 1), so the noise loses its vote. Ties go to the summed soft values. `tally` (if given): the last
 // round's weighted votes for 1 minus those for 0, per bit.
+// soft_votes: each patch votes its soft sums (spectral::PatchVote::sum: the triplets' signed distances to their
+// cell borders) instead of its hard bits, so a patch whose repetitions of a bit sit near the borders weighs little.
 std::vector<std::uint8_t> weighted_majority(const std::vector<spectral::PatchVote>& votes, int bits,
-                                            std::vector<double>* tally = nullptr);
+                                            std::vector<double>* tally = nullptr, bool soft_votes = false);
 
 // Reads the payload from a synchronized mesh (m must be the mesh `s` was built on).
 Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, const WatermarkOptions& o,

@@ -232,7 +232,7 @@ TEST(Partition, HorseEveryHarmonicMapBijectiveAndFullCoverage) {
 using umbi::testing::Reordered;
 using umbi::testing::reorder;
 
-void expect_same_partition_after_reorder(const Mesh& m, int k, const char* name) {
+void expect_same_partition_after_reorder(const Mesh& m, int k, const char* name, part::PartitionOptions o = {}) {
   const Case a = run(m, k);
   const Reordered r = reorder(a.m, 12345);
   const Topology t2 = Topology::build(r.mesh);
@@ -243,7 +243,6 @@ void expect_same_partition_after_reorder(const Mesh& m, int k, const char* name)
     for (int c = 0; c < 3; ++c) q.barycentric[c] = s.barycentric[(c + r.rot[s.face]) % 3];
     s2.push_back(q);
   }
-  part::PartitionOptions o;
   o.max_virtual_rounds = 0;
   const part::Partition b = part::partition(r.mesh, t2, s2, o);
   part::Partition a0 = part::partition(a.m, a.t, a.p.seeds, o);
@@ -265,6 +264,12 @@ TEST(Partition, ReorderGivesTheSamePartitionAndRemesh) {
   expect_same_partition_after_reorder(surface(syn::Shape::blob, 6000), 24, "blob");
   const std::string path = shared("spot.obj");
   if (!path.empty()) expect_same_partition_after_reorder(load_mesh(path).mesh, 30, "spot");
+  // Circle maps cut at the geodesic circle, centred at the equidistant points (the rim points and pieces are
+  // built from positions only).
+  part::PartitionOptions clip;
+  clip.clip_circles = true;
+  clip.triangle_maps = false;
+  expect_same_partition_after_reorder(surface(syn::Shape::blob, 6000), 24, "blob, clipped circles", clip);
 }
 
 // PartitionCache: circle patches of an earlier call are reused, the result is that of a fresh call (here after

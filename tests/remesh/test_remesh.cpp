@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/surfaces.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -28,13 +30,7 @@ namespace part = umbi::partition;
 
 std::string shared(const std::string& name) { return umbi::testing::shared_mesh(name); }
 
-Mesh sphere(int nv) {
-  syn::SurfaceOptions o;
-  o.shape = syn::Shape::sphere;
-  o.vertices = nv;
-  o.sampling = syn::Sampling::jittered;
-  return syn::make_surface(o);
-}
+Mesh sphere(int nv) { return umbi::testing::analytic_surface(syn::Shape::sphere, nv); }
 
 // Seeds strictly inside faces (barycentric (0.5, 0.3, 0.2) on the faces of farthest-point samples), so that a
 // relabelled mesh can be given exactly the same surface points.

@@ -234,4 +234,22 @@ TEST(WeightedMajority, NoisePatchesLoseTheirVote) {
   EXPECT_NE(plain, payload);
 }
 
+// Soft votes: per bit, two patches whose repetitions sit near their cell borders (soft sums ±0.1) outvote one
+// that reads the bit firmly (−0.9) with hard bits, not with soft sums.
+TEST(WeightedMajority, SoftVotesWeighTheMarginOfEachPatch) {
+  const int bits = 4;
+  const std::vector<std::uint8_t> payload = {0, 1, 0, 1};
+  std::vector<spectral::PatchVote> votes(3);
+  for (int k = 0; k < 3; ++k) {
+    votes[k].bits = payload;
+    votes[k].sum = {-1.0, 1.0, -1.0, 1.0};
+  }
+  // Bit 0: the two weak patches read 1 by a hair, the firm one reads 0.
+  votes[0].bits[0] = votes[1].bits[0] = 1;
+  votes[0].sum[0] = votes[1].sum[0] = 0.1;
+  votes[2].sum[0] = -0.9;
+  EXPECT_EQ(weighted_majority(votes, bits, nullptr, false)[0], 1);
+  EXPECT_EQ(weighted_majority(votes, bits, nullptr, true), payload);
+}
+
 }  // namespace

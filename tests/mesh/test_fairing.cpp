@@ -1,0 +1,103 @@
+// Implicit fairing (mesh/fairing.hpp): the analytic shrink of a sphere, independence of the sampling (a midpoint
+// subdivision is the same surface), of the vertex order, and of a similarity.
+#include "attacks/attacks.hpp"
+#include "mesh/fairing.hpp"
+#include "synthetic/synthetic.hpp"
+#include "../common/reorder.hpp"
+#include "../common/surfaces.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+using namespace umbi;
+
+namespace {
+
+Mesh sphere(int vertices) { return umbi::testing::analytic_surface(synthetic::Shape::sphere, vertices, synthetic::Sampling::regular); }
+
+double rms_displacement(const Mesh& a, const Mesh& b, std::size_t n) {
+  double s = 0;
+  for (std::size_t v = 0; v < n; ++v) s += (a.V[v] - b.V[v]).squaredNorm();
+  return std::sqrt(s / static_cast<double>(n));
+}
+
+}  // namespace
+
+TEST(Fairing, SphereShrinksByTheHeatFlowFactor) {
+  // The coordinates of a sphere of radius R are eigenfunctions of the Laplace–Beltrami operator with eigenvalue
+  // 2/R², so each backward-Euler step scales the sphere by 1/(1 + 2τ/R²) exactly in the continuum, with
+  // τ = (2^{1/steps} − 1)/k0², k0 = 2π/wavelength.
+  const Mesh m = sphere(10000);
+  FairingOptions o;
+  o.wavelength_percent = 40;  // long, so that the shrink is well above the discretisation error
+  o.steps = 4;
+  const Mesh f = implicit_fairing(m, o);
+  const double diag = principal_diagonal(m), R = 1.0;
+  const double k0 = 2 * std::numbers::pi / (o.wavelength_percent / 100 * diag);
+  const double tau = (std::pow(2.0, 1.0 / o.steps) - 1) / (k0 * k0);
+  const double expected = R / std::pow(1 + 2 * tau / (R * R), o.steps);
+  double lo = 1e9, hi = 0;
+  for (const Vec3& p : f.V) lo = std::min(lo, p.norm()), hi = std::max(hi, p.norm());
+  std::printf("sphere: expected radius %.6f, faired %.6f .. %.6f (shrink %.4f)\n", expected, lo, hi, 1 - expected);
+  EXPECT_NEAR(lo, expected, 0.02 * (1 - expected));
+  EXPECT_NEAR(hi, expected, 0.02 * (1 - expected));
+}
+
+TEST(Fairing, ResamplingTheSameSurfaceGivesTheSameFairedSurface) {
+  // A midpoint subdivision moves no point of the surface; the faired copies must agree at the original vertices
+  // (V' keeps the original vertices first) far better than the uniform Taubin sweeps, whose reach is a number
+  // of edges: 40 Taubin steps on the subdivided copy smooth a quarter of the area the same steps smooth on the
+  // original.
+  const Mesh m = umbi::testing::analytic_surface(synthetic::Shape::blob, 5000, synthetic::Sampling::regular);
+  attacks::SubdivisionOptions sd;
+  sd.scheme = attacks::SubdivisionScheme::midpoint;
+  const Mesh fine = attacks::subdivision(m, sd).mesh;
+  FairingOptions o;
+  o.wavelength_percent = 10;
+  const Mesh a = implicit_fairing(m, o), b = implicit_fairing(fine, o);
+  const double moved = rms_displacement(a, m, m.nv()), differ = rms_displacement(a, b, m.nv());
+  attacks::SmoothingOptions t;
+  t.iterations = 40;
+  t.lambda = 0.5;
+  t.taubin_mu = -0.53;
+  const Mesh ta = attacks::smoothing(m, t).mesh, tb = attacks::smoothing(fine, t).mesh;
+  const double t_moved = rms_displacement(ta, m, m.nv()), t_differ = rms_displacement(ta, tb, m.nv());
+  std::printf("fairing: moved %.3e, coarse vs fine %.3e (%.1f %%); Taubin: moved %.3e, coarse vs fine %.3e (%.1f %%)\n", moved,
+              differ, 100 * differ / moved, t_moved, t_differ, 100 * t_differ / t_moved);
+  EXPECT_GT(moved, 1e-4 * principal_diagonal(m));  // it does smooth
+  EXPECT_LT(differ, 0.1 * moved);
+  EXPECT_LT(differ, 0.25 * t_differ);
+}
+
+TEST(Fairing, VertexOrderAndSimilarityChangeNothing) {
+  const Mesh m = umbi::testing::analytic_surface(synthetic::Shape::blob, 3000, synthetic::Sampling::regular);
+  FairingOptions o;
+  o.wavelength_percent = 8;
+  const Mesh a = implicit_fairing(m, o);
+  const auto r = umbi::testing::reorder(m, 99);
+  const Mesh b = implicit_fairing(r.mesh, o);
+  for (std::size_t v = 0; v < m.nv(); ++v) ASSERT_EQ(a.V[v], b.V[r.vmap[v]]) << "vertex " << v;
+  // Scaled and translated: the wavelength is relative to the (rotation-invariant) diagonal, so the faired
+  // surface is the similar image of the original's, up to rounding.
+  Mesh s = m;
+  for (Vec3& p : s.V) p = 2.5 * p + Vec3(1, -2, 3);
+  const Mesh c = implicit_fairing(s, o);
+  double err = 0;
+  for (std::size_t v = 0; v < m.nv(); ++v) err = std::max(err, (c.V[v] - (2.5 * a.V[v] + Vec3(1, -2, 3))).norm());
+  EXPECT_LT(err, 1e-9 * principal_diagonal(s));
+}
+
+TEST(Fairing, BadOptionsAreRejected) {
+  const Mesh m = sphere(200);
+  FairingOptions o;
+  o.wavelength_percent = -1;
+  EXPECT_THROW(implicit_fairing(m, o), std::invalid_argument);
+  o.wavelength_percent = 5;
+  o.steps = 0;
+  EXPECT_THROW(implicit_fairing(m, o), std::invalid_argument);
+  o.steps = 4;
+  o.wavelength_percent = 0;  // off: the mesh itself
+  EXPECT_EQ(implicit_fairing(m, o).V, m.V);
+}
