@@ -295,13 +295,51 @@ DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<
     is_inner[f] = 1;
     for (int c : m.F[f]) vin[c] = 1;
   }
-  // The ring: faces outside `inner` touching one of its vertices. Each must have its inside corners (vertices of
-  // `inner`) at distance ≤ R and its other corners at a known distance > R, so the isoline crosses exactly
-  // the edges joining the two kinds.
+  // Boundary loops of `inner` (half-edges whose other face is not in it, in face orientation); the longest is
+  // the rim that is cut, the others (holes of the mesh, or islands beyond R that the caller could not fill) are
+  // kept as they are, closed by the disk map's fans.
+  std::map<int, int> next;  // boundary half-edge a → b
+  for (int f : inner)
+    for (int k = 0; k < 3; ++k) {
+      const int e = t.face_edges[f][k];
+      const int g = t.edge_faces[e][0] == f ? t.edge_faces[e][1] : t.edge_faces[e][0];
+      if (g >= 0 && is_inner[g]) continue;
+      const int a = m.F[f][(k + 1) % 3], b = m.F[f][(k + 2) % 3];
+      if (!next.emplace(a, b).second) return failed("clipped disk: a pinched boundary vertex");
+    }
+  std::vector<char> outer(m.nv(), 0);
+  int loops = 0;
+  {
+    std::map<int, int> loop_of;
+    std::vector<std::pair<double, int>> length;  // per loop: (length, smallest vertex) — the outer one is the longest
+    for (const auto& [a0, b0] : next) {
+      if (loop_of.count(a0)) continue;
+      double len = 0;
+      int a = a0;
+      while (!loop_of.count(a)) {
+        loop_of[a] = loops;
+        const auto it = next.find(a);
+        if (it == next.end()) return failed("clipped disk: an open boundary");
+        len += (m.V[it->second] - m.V[a]).norm();
+        a = it->second;
+      }
+      length.push_back({len, a0});
+      ++loops;
+    }
+    if (loops == 0) return failed("clipped disk: no boundary");
+    int best = 0;
+    for (int l = 1; l < loops; ++l)
+      if (length[l].first > length[best].first) best = l;
+    for (const auto& [v, l] : loop_of)
+      if (l == best) outer[v] = 1;
+  }
+  // The ring: faces outside `inner` touching a vertex of the outer loop. Their inside corners must be outer-loop
+  // vertices (at distance ≤ R) and their other corners at a known distance > R, so the isoline crosses
+  // exactly the edges joining the two kinds.
   std::vector<int> patch = inner;
   for (int v = 0; v < static_cast<int>(m.nv()); ++v) {
-    if (!vin[v]) continue;
-    if (!(dist[v] <= R)) return failed("clipped disk: a vertex of the patch lies outside the circle");
+    if (!outer[v]) continue;
+    if (!(dist[v] <= R)) return failed("clipped disk: a vertex of the rim lies outside the circle");
     for (int i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i)
       if (!is_inner[t.vf[i]]) patch.push_back(t.vf[i]);
   }
@@ -321,7 +359,20 @@ DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<
       es.push_back({});
     }
   std::map<std::pair<int, int>, int> rim;  // (inside, outside) mesh vertices → local vertex
+  std::map<int, int> rim_vertex;            // outside mesh vertex within the circle → its local vertex
   auto rim_point = [&](int in, int out) {
+    // An outside corner that is itself within the circle (a vertex no face of the patch reaches: the circle
+    // pokes out between two faces) becomes a rim vertex, shared by every piece that reaches it.
+    if (dist[out] <= R) {
+      auto it = rim_vertex.find(out);
+      if (it != rim_vertex.end()) return it->second;
+      const int id = static_cast<int>(L.V.size());
+      L.V.push_back(m.V[out]);
+      vsrc.push_back(out);
+      es.push_back({});
+      rim_vertex[out] = id;
+      return id;
+    }
     auto it = rim.find({in, out});
     if (it != rim.end()) return it->second;
     // The crossing of dist = R on the edge, linear in the distances; kept off the inside vertex itself (a
@@ -344,8 +395,12 @@ DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<
     }
     int nin = 0;
     for (int c : F) {
-      if (vin[c]) ++nin;
-      else if (!(std::isfinite(dist[c]) && dist[c] > R)) return failed("clipped disk: a ring corner has no distance beyond the circle");
+      if (vin[c]) {
+        if (!outer[c]) return failed("clipped disk: a ring face touches an inner loop");
+        ++nin;
+      } else if (!std::isfinite(dist[c])) {
+        return failed("clipped disk: a ring corner has no distance");
+      }
     }
     if (nin == 3) return failed("clipped disk: a face with every corner in the patch is not in it");
     // Rotate so that corner k is the first inside one after an outside one (orientation kept).
@@ -357,8 +412,14 @@ DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<
       parent.push_back(f);
       continue;
     }
-    // a, b inside, c outside: the quadrilateral a, b, x(b, c), x(a, c), split along its shorter diagonal.
+    // a, b inside, c outside: the quadrilateral a, b, x(b, c), x(a, c), split along its shorter diagonal (the
+    // whole triangle when c is a rim vertex).
     const int xb = rim_point(b, c), xa = rim_point(a, c);
+    if (xa == xb) {
+      L.F.push_back({local_of[a], local_of[b], xa});
+      parent.push_back(f);
+      continue;
+    }
     const double d1 = (L.V[xb] - m.V[a]).squaredNorm(), d2 = (L.V[xa] - m.V[b]).squaredNorm();
     if (d1 <= d2) {
       L.F.push_back({local_of[a], local_of[b], xb});
@@ -374,7 +435,7 @@ DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<
   std::iota(all.begin(), all.end(), 0);
   DiskMap d = harmonic_disk_map(L, all, o);
   if (!d.ok) return failed("clipped disk: the pieces do not make a disk");
-  if (d.boundary_loops != 1) return failed("clipped disk: more than one boundary loop");
+  if (d.boundary_loops != loops) return failed("clipped disk: the pieces changed the boundary loops");
   // Back to the mesh: local faces keep their order (ascending local index = ascending parent face).
   for (auto& f : d.faces) f = parent[f];
   d.edge_points.assign(d.vertices.size(), EdgePoint{});

@@ -124,7 +124,7 @@ struct PatchWork {
 };
 
 PatchWork build_patch(const Mesh& m, const Topology& t, const std::vector<geo::SurfacePoint>& seeds,
-                      const geo::VoronoiVertex& vv, const PartitionOptions& o) {
+                      const geo::VoronoiVertex& vv, const PartitionOptions& o, double mean_edge) {
   PatchWork w;
   Patch& P = w.patch;
   P.seeds = vv.seeds;
@@ -138,7 +138,7 @@ PatchWork build_patch(const Mesh& m, const Topology& t, const std::vector<geo::S
   for (int attempt = 0; attempt < 10; ++attempt) {
     geo::GeodesicOptions go = o.geodesic;
     // A little beyond R when the circle is clipped: the rim needs the distance at the first vertex outside.
-    go.max_distance = o.clip_circles ? 1.25 * R : R;
+    go.max_distance = o.clip_circles ? std::max(1.25 * R, R + 8 * mean_edge) : R;
     const geo::GeodesicField f = geo::propagate(m, t, {c}, go);
     // Faces inside the circle, component of the centre's face.
     std::vector<char> in(m.nf(), 0), mark(m.nf(), 0);
@@ -191,7 +191,7 @@ PatchWork build_patch(const Mesh& m, const Topology& t, const std::vector<geo::S
     const bool of_filled = d.ok;
     if (!d.ok) d = harmonic_disk_map(m, comp, o.harmonic);
     if (!d.ok) return w;
-    if (o.clip_circles && of_filled && d.boundary_loops == 1) {
+    if (o.clip_circles && of_filled) {
       DiskMap clipped = harmonic_clipped_disk_map(m, t, filled, f.distance, R, o.harmonic);
       if (clipped.bijective()) d = std::move(clipped);
     }
@@ -299,13 +299,14 @@ Attempt run_once(const Mesh& m, const Topology& t, const std::vector<geo::Surfac
   const std::vector<geo::VoronoiVertex> vvs = geo::voronoi_vertices(m, A.field);
   std::vector<PatchWork> work(vvs.size());
   std::vector<std::size_t> todo;
+  const double mean_edge = o.clip_circles ? mean_edge_length(m) : 0.0;
   for (std::size_t i = 0; i < vvs.size(); ++i) {
     auto it = cache.find(key_of(vvs[i]));
     if (it != cache.end()) work[i] = it->second;
     else todo.push_back(i);
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t j = r.begin(); j < r.end(); ++j) work[todo[j]] = build_patch(m, t, seeds, vvs[todo[j]], o);
+    for (std::size_t j = r.begin(); j < r.end(); ++j) work[todo[j]] = build_patch(m, t, seeds, vvs[todo[j]], o, mean_edge);
   });
   for (std::size_t i : todo) cache.emplace(key_of(vvs[i]), work[i]);
   // Patches in Voronoi-vertex order (sorted by seed triple, then position); drop failures.

@@ -89,15 +89,7 @@ PreparedMesh prepare_mesh(const Mesh& m) {
 }
 
 std::vector<umbilics::Umbilic> in_input_order(const PreparedMesh& pm, std::vector<umbilics::Umbilic> u) {
-  for (auto& x : u) {
-    if (x.triangle < 0) continue;
-    const int shift = pm.order->face_shift[x.triangle];
-    Vec3 b;
-    for (int k = 0; k < 3; ++k) b[(k + shift) % 3] = x.barycentric[k];
-    x.barycentric = b;
-    x.triangle = pm.order->face_original[x.triangle];
-  }
-  return u;
+  return umbilics::from_canonical(*pm.order, std::move(u));
 }
 
 std::vector<umbilics::ScaleUmbilics> in_input_order(const PreparedMesh& pm, std::vector<umbilics::ScaleUmbilics> s) {

@@ -32,6 +32,19 @@ UmbilicsResult detect_robust_umbilics(const Mesh& m, const UmbilicsOptions& o) {
   return r;
 }
 
+std::vector<Umbilic> from_canonical(const CanonicalMesh& c, std::vector<Umbilic> u) {
+  for (auto& x : u) {
+    if (x.triangle < 0) continue;
+    // Canonical corner k is input corner (k + shift) % 3.
+    const int shift = c.face_shift[x.triangle];
+    Vec3 b;
+    for (int k = 0; k < 3; ++k) b[(k + shift) % 3] = x.barycentric[k];
+    x.barycentric = b;
+    x.triangle = c.face_original[x.triangle];
+  }
+  return u;
+}
+
 void write_curvature_index_ply(const std::string& path, const Mesh& m, const curvature::CurvatureField& field) {
   if (field.size() != m.nv())
     throw std::invalid_argument("umbilics::write_curvature_index_ply: field size does not match the mesh");

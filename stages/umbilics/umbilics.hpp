@@ -192,6 +192,10 @@ double repeatability(const std::vector<Umbilic>& original, const std::vector<Umb
                      double match_distance, const std::function<Vec3(const Vec3&)>& map_original_to_attacked = {});
 
 // CSV with header x,y,z,triangle,type,index,score,H,kappa,scale,delta,a,b,c,d (full double precision).
+// Umbilics found on c.mesh (a canonical order, mesh.hpp) with their triangle and barycentric coordinates in the
+// order of the mesh c was made from (positions unchanged).
+std::vector<Umbilic> from_canonical(const CanonicalMesh& c, std::vector<Umbilic> u);
+
 void write_umbilics_csv(const std::string& path, const std::vector<Umbilic>& u);
 // All scales before selection: header radius_percent,simplified,x,y,z,...,scale,... (one row per raw
 // umbilic, at its unrefined position; simplified = 1 when it survived the wedge–trisector cancellation).

@@ -61,12 +61,23 @@ void lattice_weights(double a, double b, int n, std::array<int, 3>& idx, Vec3& w
 
 Mesh sync_surface(const Mesh& m, const WatermarkOptions& o) {
   if (o.sync_fairing.wavelength_percent > 0) return implicit_fairing(m, o.sync_fairing);
-  if (o.sync_smoothing.iterations > 0) return attacks::smoothing(m, o.sync_smoothing).mesh;
+  if (o.sync_smoothing.iterations > 0) {
+    // Swept in the canonical order, so that the smoothed positions do not depend on the vertex order, rounding
+    // included: the detector's pipeline nodes smooth the attacked mesh as it comes, detect() its canonical copy.
+    const CanonicalMesh c = canonical_order(m);
+    const Mesh s = attacks::smoothing(c.mesh, o.sync_smoothing).mesh;
+    Mesh out = m;
+    for (std::size_t i = 0; i < s.nv(); ++i) out.V[static_cast<std::size_t>(c.vertex_original[i])] = s.V[i];
+    return out;
+  }
   return m;
 }
 
-std::vector<umbilics::Umbilic> sync_seeds(const Mesh& canonical, const WatermarkOptions& o) {
-  return umbilics::detect_robust_umbilics(sync_surface(canonical, o), o.features).selected;
+std::vector<umbilics::Umbilic> sync_seeds(const Mesh& m, const WatermarkOptions& o) {
+  // On the smoothed surface in its own canonical order, as the pipeline's umbilic nodes run (prepare_mesh): the
+  // embedder's check, detect() and the pipeline's detector then find bit-identical seeds.
+  const CanonicalMesh c = canonical_order(sync_surface(m, o));
+  return umbilics::from_canonical(c, umbilics::detect_robust_umbilics(c.mesh, o.features).selected);
 }
 
 std::uint64_t key_from_string(const std::string& key) { return hash_string(key); }
@@ -289,12 +300,21 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   if (o.rounds < 1) throw std::invalid_argument("watermark::embed: rounds must be >= 1");
   const auto basis = basis_of(o);
   const auto layout = height_layout(key, o.mark, o.payload_bits);
-  const CanonicalMesh c = canonical_order(input);
-  const Topology t = Topology::build(c.mesh);  // connectivity never changes
-  Mesh cur = c.mesh;
+  // Every round works on the current (marked) mesh in its own canonical order, exactly as detect() will read
+  // it: the reading that decides the rounds is then the blind detector's, bit for bit, not one on the
+  // unmarked input's vertex order (the mark moves vertices, and the order by position with them).
+  Mesh cur = input;
+  CanonicalMesh c;
+  Topology t;
+  Synchronized s;
+  auto resynchronize = [&] {
+    c = canonical_order(cur);
+    t = Topology::build(c.mesh);
+    s = synchronize(c.mesh, t, sync_seeds(c.mesh, o), o);
+  };
+  resynchronize();
   Embedding e;
   e.payload = payload;
-  Synchronized s = synchronize(cur, t, sync_seeds(cur, o), o);
   e.seeds = static_cast<int>(s.seeds.size());
   e.patches = static_cast<int>(s.patches.size());
   // Each round re-embeds into the patches the detector finds, which can also overwrite a state it read well
@@ -303,7 +323,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   std::vector<Vec3> best_V;
   double best_ber = 2, best_agreement = -1;
   for (int round = 0;; ++round) {
-    const Detection d = read_payload(cur, s, key, o, &payload);
+    const Detection d = read_payload(c.mesh, s, key, o, &payload);
     e.round_ber.push_back(d.ber);
     e.round_agreement.push_back(d.agreement);
     if (round > 0 && (d.ber < best_ber || (d.ber == best_ber && d.agreement > best_agreement))) {
@@ -323,12 +343,11 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, s.patches[k].mesh, payload, layout, o.mark);
     });
-    cur.V = transfer(cur, s, marked, o.level, o.transfer);
-    s = synchronize(cur, t, sync_seeds(cur, o), o);
+    const std::vector<Vec3> moved = transfer(c.mesh, s, marked, o.level, o.transfer);
+    for (std::size_t v = 0; v < moved.size(); ++v) cur.V[static_cast<std::size_t>(c.vertex_original[v])] = moved[v];
+    resynchronize();
   }
-  // Back to the input's vertex order (connectivity untouched).
-  e.mesh = input;
-  for (std::size_t v = 0; v < cur.nv(); ++v) e.mesh.V[c.vertex_original[v]] = cur.V[v];
+  e.mesh = std::move(cur);  // the input's vertex order and connectivity
   const auto dist = metrics::surface_distance(input, e.mesh);
   e.mrms_percent = dist.rms_diag;
   e.hausdorff_percent = dist.hausdorff_diag;

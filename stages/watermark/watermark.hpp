@@ -136,7 +136,7 @@ Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics:
 Mesh sync_surface(const Mesh& m, const WatermarkOptions& o);
 // The detector's seeds of a mesh (in canonical order): the selected umbilics of its smoothed copy
 // (sync_smoothing), with the watermark's feature options.
-std::vector<umbilics::Umbilic> sync_seeds(const Mesh& canonical, const WatermarkOptions& o);
+std::vector<umbilics::Umbilic> sync_seeds(const Mesh& m, const WatermarkOptions& o);
 
 struct PatchResult {
   std::array<int, 3> seeds{};  // corner seeds (indices into Synchronized::seeds)
@@ -185,9 +185,8 @@ struct Embedding {
   int rounds = 0;                   // embedding rounds of the state returned (the best-read one)
   std::vector<double> round_ber;    // blind detector's BER before each re-embedding round and at the end
   std::vector<double> round_agreement;  // and its mean patch agreement
-  // The blind detector's reading after the last round: umbilics, partition and remesh re-run from scratch on
-  // the marked mesh (in the canonical order of the unmarked input; detect(mesh) re-sorts the moved vertices,
-  // which can only change rounding).
+  // The blind detector's reading of the mesh returned: umbilics, partition and remesh re-run from scratch on
+  // it, in its own canonical order — bit for bit what detect(mesh) reads.
   Detection check;
   int seeds = 0, patches = 0;       // of the first round (on the original)
   // Distortion against the input (engine metrics, METRO), % of the input's bounding-box diagonal.

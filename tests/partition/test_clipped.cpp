@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/shared_data.hpp"
 #include "../common/surfaces.hpp"
+#include "mesh/io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -104,4 +106,28 @@ TEST(ClippedCircles, LatticeFollowsTheSurfaceNotItsSampling) {
   }
   std::printf("lattice motion after midpoint subdivision, %% of the diagonal: whole faces %.4f, clipped %.4f\n", motion[0], motion[1]);
   EXPECT_LT(motion[1], 0.5 * motion[0]);
+}
+
+TEST(ClippedCircles, NearlyEveryCircleIsCutOnCoarseRealMeshes) {
+  // Coarse meshes, where circles wrap around thin parts (the inner loops are kept, only the outer rim is cut)
+  // and the first vertex outside a circle can lie far beyond it (the geodesic front is run a few edges past R).
+  int done = 0;
+  for (const char* name : {"hand-small.off", "fertility.off", "bunny-libigl.off"}) {
+    const std::string path = umbi::testing::shared_mesh(name);
+    if (path.empty()) continue;
+    const Mesh m = load_mesh(path).mesh;
+    const Topology t = Topology::build(m);
+    const auto seeds = geo::farthest_point_samples(m, t, 30, geo::vertex_point(m, t, 0));
+    const part::Partition p = part::partition(m, t, seeds, circle_options(true));
+    int clipped = 0, bijective = 0;
+    for (const auto& P : p.patches) {
+      clipped += !P.circle.edge_points.empty();
+      bijective += P.circle.bijective();
+    }
+    std::printf("%s: %zu patches, %d circles cut, %d bijective\n", name, p.patches.size(), clipped, bijective);
+    EXPECT_EQ(bijective, static_cast<int>(p.patches.size())) << name;
+    EXPECT_GE(clipped, 0.9 * static_cast<double>(p.patches.size())) << name;
+    ++done;
+  }
+  if (done == 0) GTEST_SKIP() << "shared meshes not found";
 }

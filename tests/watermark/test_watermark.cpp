@@ -137,6 +137,17 @@ TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndTheBlindDetectorReadsThePayload) 
   EXPECT_EQ(d.bits, *payload_);
 }
 
+// The reading the embedder's rounds stop on is the blind detector's, bit for bit: detect() on the returned mesh
+// (its own canonical order, seeds on the smoothed copy in that copy's canonical order) gives the same bits,
+// votes and agreement, so "embedded, BER 0" cannot be followed by a detector that reads otherwise.
+TEST_F(BlindRoundTrip, EmbeddersCheckIsTheDetectorsReading) {
+  const auto d = watermark::detect(marked_->mesh, key_, *options_, payload_);
+  EXPECT_EQ(d.bits, marked_->check.bits);
+  EXPECT_EQ(d.votes, marked_->check.votes);
+  EXPECT_EQ(d.agreement, marked_->check.agreement);
+  EXPECT_EQ(d.patches.size(), marked_->check.patches.size());
+}
+
 // The coarsest closed mesh of the shared collection (1502 vertices, ~30 per patch), with the key of
 // configs/watermark_closed.yaml ("0x5eed" as a string): the blind detector reads the payload only after several
 // re-embedding rounds (measured: 8, MRMS 0.048 %), which is why the default is 10 rounds; with 6 it stayed one
