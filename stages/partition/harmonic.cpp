@@ -334,8 +334,8 @@ DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<
       if (l == best) outer[v] = 1;
   }
   // The ring: faces outside `inner` touching a vertex of the outer loop. Their inside corners must be outer-loop
-  // vertices (at distance ≤ R) and their other corners at a known distance > R, so the isoline crosses
-  // exactly the edges joining the two kinds.
+  // vertices (at distance ≤ R) and their other corners at a known distance: beyond R the isoline crosses the
+  // edge to them, within R they become rim vertices (rim_point).
   std::vector<int> patch = inner;
   for (int v = 0; v < static_cast<int>(m.nv()); ++v) {
     if (!outer[v]) continue;

@@ -70,15 +70,17 @@ struct DiskMap {
 DiskMap harmonic_disk_map(const Mesh& m, std::vector<int> faces, const HarmonicOptions& o = {});
 
 // The geodesic disk {dist ≤ R} cut exactly at its rim and mapped to the unit disk like harmonic_disk_map.
-// `inner`: the faces with every corner inside (one connected patch, one boundary loop); `dist`: the distance
-// from the disk's centre at every vertex of `inner` and of the faces around it. The faces outside `inner` that
-// touch one of its vertices are clipped along the isoline dist = R (linear on their edges: a triangle or a
-// quadrilateral piece, split along its shorter diagonal), so the boundary that goes onto the unit circle is the
-// geodesic circle itself, not the zig-zag of whole faces inside it, which moved with every re-sampling of the
+// `inner`: the faces with every corner inside (one connected patch; inner boundary loops — islands beyond R the
+// caller did not fill, mesh holes — are kept and closed by fans); `dist`: the distance from the disk's centre at
+// the vertices of `inner` and of the faces around it. The faces outside `inner` that touch a vertex of its
+// outer (longest) boundary loop are clipped along the isoline dist = R (linear on their edges: a triangle or a
+// quadrilateral piece, split along its shorter diagonal; a corner outside the patch but within R — the circle
+// poking out between two faces — becomes a rim vertex itself), so the boundary that goes onto the unit circle
+// is the geodesic circle, not the zig-zag of whole faces inside it, which moved with every re-sampling of the
 // surface (and the whole map with it: Head, midpoint subdivision, lattice moved by 0.03–0.2 % of the diagonal
-// with the very same seeds). ok = false (with a reason) when that ring is not clean (a distance unknown, a face
-// with all corners inside the patch but not in it, pieces that do not make a disk); the caller then keeps the
-// unclipped map.
+// with the very same seeds). ok = false (with a reason) when that ring is not clean (a distance unknown, a
+// pinched rim, a ring face touching an inner loop, pieces that change the boundary loops); the caller then
+// keeps the unclipped map.
 DiskMap harmonic_clipped_disk_map(const Mesh& m, const Topology& t, std::vector<int> inner, const std::vector<double>& dist,
                                   double R, const HarmonicOptions& o = {});
 

@@ -268,9 +268,9 @@ struct Attempt {
   geo::GeodesicField field;
 };
 
-// Circle patches already built in an earlier coverage round: a patch is a function of its Voronoi vertex
-// (face, seed triple, radius, equidistant point) and of those seeds' positions only, and adding a virtual seed leaves the Voronoi
-// vertices away from it bit-identical, so they are reused instead of recomputed.
+// Circle patches already built in an earlier coverage round: a patch is a function of its Voronoi vertex (face,
+// seed triple, radius, equidistant point) and of those seeds' positions only, and adding a virtual seed leaves
+// the Voronoi vertices away from it bit-identical, so they are reused instead of recomputed.
 using PatchKey = std::tuple<int, int, int, int, double, int, double, double, double>;
 using PatchCache = std::map<PatchKey, PatchWork>;
 }  // namespace

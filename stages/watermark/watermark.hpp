@@ -28,8 +28,8 @@
 //    1 − 2·BER_patch): ≈ 1 when every patch reads it, ≈ 1/√patches when unmarked.
 //  * Embedding rounds. The mark moves the surface, so the umbilics (hence patches) the detector finds on the
 //    marked mesh can differ from the embedder's. Round r re-runs the blind detector from scratch on the
-//    current mesh and re-embeds into the patches *it* finds, until it reads the payload exactly; the state it
-//    read best is returned.
+//    current mesh — in that mesh's own canonical order, so bit for bit what detect() will read — and re-embeds
+//    into the patches *it* finds, until it reads the payload exactly; the state it read best is returned.
 //  * Everything runs on the mesh in canonical order (mesh.hpp: canonical_order), so the result does not
 //    depend on the vertex and face order of the input (the `reorder` attack changes no bit).
 #include "attacks/attacks.hpp"
@@ -90,9 +90,10 @@ struct WatermarkOptions {
   // and re-synchronisation is what the detector needs. Cutting its circles at the geodesic circle
   // (partition.clip_circles) makes a re-sampling of the same surface move the lattices 3× less (Head, midpoint
   // subdivision, same seeds: median 0.068 → 0.025 % of the diagonal) and the blind detector read Horse and
-  // Head after noise of 0.02 % and Horse after 5 smoothing iterations (configs/sweep_sync.yaml); but without
-  // attack it reads the payload on only 11 of the 17 closed meshes of configs/watermark_closed.yaml (camel,
-  // hand, elephant, man, fandisk, fertility one to three bits off), so it stays off by default.
+  // Head after noise of 0.02 % and Horse after 5 smoothing iterations (configs/sweep_sync.yaml), and without
+  // attack it reads most meshes with more margin (horse: mean agreement 0.68 against 0.43); but it reads the
+  // payload on 15 of the 17 closed meshes of configs/watermark_closed.yaml (hand and hand-small one bit off),
+  // where the default reads all 17, so it stays off by default.
   partition::PartitionOptions partition = [] {
     partition::PartitionOptions p;
     p.triangle_maps = false;
