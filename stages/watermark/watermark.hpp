@@ -89,11 +89,10 @@ struct WatermarkOptions {
   // lattice moves ~3× less when the seeds move by 0.2 % of the diagonal (horse: median 0.16 % against 0.45 %),
   // and re-synchronisation is what the detector needs. Cutting its circles at the geodesic circle
   // (partition.clip_circles) makes a re-sampling of the same surface move the lattices 3× less (Head, midpoint
-  // subdivision, same seeds: median 0.068 → 0.025 % of the diagonal) and the blind detector read Horse and
-  // Head after noise of 0.02 % and Horse after 5 smoothing iterations (configs/sweep_sync.yaml), and without
-  // attack it reads most meshes with more margin (horse: mean agreement 0.68 against 0.43); but it reads the
-  // payload on 15 of the 17 closed meshes of configs/watermark_closed.yaml (hand and hand-small one bit off),
-  // where the default reads all 17, so it stays off by default.
+  // subdivision, same seeds: median 0.068 → 0.025 % of the diagonal) and reads most meshes with more margin
+  // (horse: mean agreement 0.68 against 0.43, at half the MRMS), but it recovers no more attacked cells
+  // (configs/sweep_sync.yaml) and reads the payload on 15 of the 17 closed meshes of
+  // configs/watermark_closed.yaml (hand and hand-small one bit off) where the default reads all 17: off.
   partition::PartitionOptions partition = [] {
     partition::PartitionOptions p;
     p.triangle_maps = false;
