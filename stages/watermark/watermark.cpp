@@ -73,12 +73,29 @@ Mesh sync_surface(const Mesh& m, const WatermarkOptions& o) {
   return m;
 }
 
-std::vector<umbilics::Umbilic> sync_seeds(const Mesh& m, const WatermarkOptions& o) {
-  // On the smoothed surface in its own canonical order, as the pipeline's umbilic nodes run (prepare_mesh): the
-  // embedder's check, detect() and the pipeline's detector then find bit-identical seeds.
-  const CanonicalMesh c = canonical_order(sync_surface(m, o));
+namespace {
+
+// The seeds on the synchronisation surface `geo` (sync_surface of the mesh), in its own canonical order, as the
+// pipeline's umbilic nodes run (prepare_mesh): the embedder's check, detect() and the pipeline's detector then
+// find bit-identical seeds.
+std::vector<umbilics::Umbilic> seeds_on(const Mesh& geo, const WatermarkOptions& o) {
+  const CanonicalMesh c = canonical_order(geo);
   return umbilics::from_canonical(c, umbilics::detect_robust_umbilics(c.mesh, o.features).selected);
 }
+
+// synchronize() on an already computed synchronisation surface `geo` of m.
+Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, std::vector<umbilics::Umbilic> seeds,
+                            const WatermarkOptions& o);
+
+// The blind detector's synchronisation of m from scratch: seeds and partition on one smoothed copy.
+Synchronized blind_synchronize(const Mesh& m, const Topology& t, const WatermarkOptions& o) {
+  const Mesh geo = sync_surface(m, o);
+  return synchronize_on(m, t, geo, seeds_on(geo, o), o);
+}
+
+}  // namespace
+
+std::vector<umbilics::Umbilic> sync_seeds(const Mesh& m, const WatermarkOptions& o) { return seeds_on(sync_surface(m, o), o); }
 
 std::uint64_t key_from_string(const std::string& key) { return hash_string(key); }
 
@@ -90,7 +107,13 @@ std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
 }
 
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds, const WatermarkOptions& o) {
-  const Mesh geo = sync_surface(m, o);
+  return synchronize_on(m, t, sync_surface(m, o), std::move(seeds), o);
+}
+
+namespace {
+
+Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, std::vector<umbilics::Umbilic> seeds,
+                            const WatermarkOptions& o) {
   Synchronized s;
   s.seeds = std::move(seeds);
   std::vector<geodesic::SurfacePoint> points;
@@ -114,6 +137,8 @@ Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics:
   s.patches = remesh::remesh(m, s.partition, ro);
   return s;
 }
+
+}  // namespace
 
 std::vector<std::uint8_t> weighted_majority(const std::vector<spectral::PatchVote>& votes, int bits, std::vector<double>* tally,
                                             bool soft_votes) {
@@ -179,7 +204,7 @@ Detection detect_with_seeds(const Mesh& m, const std::vector<umbilics::Umbilic>&
 Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o, const std::vector<std::uint8_t>* expected) {
   const CanonicalMesh c = canonical_order(m);
   const Topology t = Topology::build(c.mesh);
-  return read_payload(c.mesh, synchronize(c.mesh, t, sync_seeds(c.mesh, o), o), key, o, expected);
+  return read_payload(c.mesh, blind_synchronize(c.mesh, t, o), key, o, expected);
 }
 
 namespace {
@@ -310,7 +335,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   auto resynchronize = [&] {
     c = canonical_order(cur);
     t = Topology::build(c.mesh);
-    s = synchronize(c.mesh, t, sync_seeds(c.mesh, o), o);
+    s = blind_synchronize(c.mesh, t, o);
   };
   resynchronize();
   Embedding e;
