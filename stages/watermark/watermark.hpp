@@ -92,7 +92,8 @@ struct WatermarkOptions {
   // subdivision, same seeds: median 0.068 → 0.025 % of the diagonal) and reads most meshes with more margin
   // (horse: mean agreement 0.68 against 0.43, at half the MRMS), but it recovers no more attacked cells
   // (configs/sweep_sync.yaml) and reads the payload on 15 of the 17 closed meshes of
-  // configs/watermark_closed.yaml (hand and hand-small one bit off) where the default reads all 17: off.
+  // configs/watermark_closed.yaml (hand and hand-small one bit off, read after 13 and 18 rounds with rounds = 20)
+  // where the default reads all 17, at a higher MRMS on several meshes (man 0.059 % against 0.015): off.
   partition::PartitionOptions partition = [] {
     partition::PartitionOptions p;
     p.triangle_maps = false;
