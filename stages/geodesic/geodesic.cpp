@@ -110,9 +110,10 @@ double seed_at_barycentre(const Mesh& m, const GeodesicField& f, int fi, int s) 
   return sum3_sorted(e[0], e[1], e[2]) / 3.0;
 }
 
-// The point of face fi where the three seeds' linearly interpolated distances are equal (barycentric, in the
-// face's corner order): w with Σ w = 1 and Σ w_k (d_a − d_b)_k = Σ w_k (d_a − d_c)_k = 0. Returns false when
-// the system is singular or a distance is unknown; `outside` receives how far w is outside the face (0 inside).
+// The point of face fi where the three seeds' linearly interpolated distances are equal: w with Σ w = 1 and
+// Σ w_k (d_a − d_b)_k = Σ w_k (d_a − d_c)_k = 0. Returns false when the system is singular or a distance is
+// unknown; `outside` receives how far the solution is outside the face (0 inside), and w (barycentric, in the
+// face's corner order) the solution clamped into the face.
 bool equidistant_point(const Mesh& m, const GeodesicField& f, int fi, const std::array<int, 3>& seeds, Vec3& w, double& outside) {
   double e[3][3];
   for (int i = 0; i < 3; ++i) {
@@ -136,8 +137,9 @@ bool equidistant_point(const Mesh& m, const GeodesicField& f, int fi, const std:
   if (!lu.isInvertible()) return false;
   const Vec3 ws = lu.solve(Vec3(0, 0, 1));
   if (!ws.allFinite()) return false;
-  for (int j = 0; j < 3; ++j) w[order[j]] = ws[j];
-  outside = std::max(0.0, -w.minCoeff());
+  outside = std::max(0.0, -ws.minCoeff());
+  const Vec3 wc = ws.cwiseMax(0.0);
+  for (int j = 0; j < 3; ++j) w[order[j]] = wc[j] / ((wc[0] + wc[1]) + wc[2]);
   return true;
 }
 
@@ -482,22 +484,21 @@ std::vector<VoronoiVertex> voronoi_vertices(const Mesh& m, const GeodesicField& 
     }
     // Each junction's equidistant point: where the three seeds' interpolated distances are equal, in the junction
     // face that holds it (or lies nearest to holding it; ties by spread, then face index).
-    std::map<std::size_t, std::size_t> exact;  // root → member whose face holds the equidistant point
-    std::map<std::size_t, std::pair<double, Vec3>> exact_w;
-    for (std::size_t a = 0; a < g; ++a) {
+    struct Equidistant {
+      std::size_t member;  // the candidate whose face holds it
+      double outside;
       Vec3 w;
-      double outside = 0;
-      if (!equidistant_point(m, field, cands[i + a].face, cands[i + a].seeds, w, outside)) continue;
-      const std::size_t r = find(a);
-      auto it = exact.find(r);
-      const bool better = it == exact.end() || outside < exact_w[r].first ||
-                          (outside == exact_w[r].first && (cands[i + a].spread < cands[i + it->second].spread ||
-                                                           (cands[i + a].spread == cands[i + it->second].spread &&
-                                                            cands[i + a].face < cands[i + it->second].face)));
-      if (better) {
-        exact[r] = a;
-        exact_w[r] = {outside, w};
-      }
+    };
+    std::map<std::size_t, Equidistant> exact;  // junction root → its best equidistant point
+    for (std::size_t a = 0; a < g; ++a) {
+      Equidistant e{a, 0, Vec3::Zero()};
+      if (!equidistant_point(m, field, cands[i + a].face, cands[i + a].seeds, e.w, e.outside)) continue;
+      auto [it, fresh] = exact.emplace(find(a), e);
+      const Cand &x = cands[i + a], &y = cands[i + it->second.member];
+      if (!fresh && (e.outside < it->second.outside ||
+                     (e.outside == it->second.outside &&
+                      (x.spread < y.spread || (x.spread == y.spread && x.face < y.face)))))
+        it->second = e;
     }
     for (const auto& [r, a] : rep) {
       const Cand& c = cands[i + a];
@@ -505,16 +506,8 @@ std::vector<VoronoiVertex> voronoi_vertices(const Mesh& m, const GeodesicField& 
       Vec3 p[3] = {m.V[F[0]], m.V[F[1]], m.V[F[2]]};
       std::sort(p, p + 3, lex_less);
       VoronoiVertex v{c.face, ((p[0] + p[1]) + p[2]) / 3.0, c.seeds, c.radius, {c.face, Vec3::Constant(1.0 / 3.0)}};
-      auto it = exact.find(r);
-      if (it != exact.end() && exact_w[r].first <= kVoronoiOutside) {
-        const Face& G = m.F[cands[i + it->second].face];
-        Vec3 w = exact_w[r].second.cwiseMax(0.0);
-        // Normalised in corner position order (index-free rounding, as in equidistant_point).
-        std::array<int, 3> order{0, 1, 2};
-        std::sort(order.begin(), order.end(), [&](int x, int y) { return lex_less(m.V[G[x]], m.V[G[y]]); });
-        w /= (w[order[0]] + w[order[1]]) + w[order[2]];
-        v.equidistant = {cands[i + it->second].face, w};
-      }
+      if (auto it = exact.find(r); it != exact.end() && it->second.outside <= kVoronoiOutside)
+        v.equidistant = {cands[i + it->second.member].face, it->second.w};
       out.push_back(v);
     }
     i = j;

@@ -72,10 +72,7 @@ Mesh implicit_fairing(const Mesh& m, const FairingOptions& o) {
   // Solved in the canonical order (mesh.hpp), so the result does not depend on the vertex and face order of
   // the input, rounding included (the `reorder` attack changes no bit of the watermark).
   const CanonicalMesh c = canonical_order(m);
-  const Mesh f = fair(c.mesh, o);
-  Mesh out = m;
-  for (std::size_t i = 0; i < f.nv(); ++i) out.V[static_cast<std::size_t>(c.vertex_original[i])] = f.V[i];
-  return out;
+  return with_canonical_positions(m, c, fair(c.mesh, o).V);
 }
 
 }  // namespace umbi

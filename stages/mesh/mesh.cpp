@@ -22,6 +22,12 @@ BBox bounding_box(const std::vector<Vec3>& points) {
   return b;
 }
 
+Mesh with_canonical_positions(const Mesh& m, const CanonicalMesh& c, const std::vector<Vec3>& V) {
+  Mesh out = m;
+  for (std::size_t i = 0; i < V.size(); ++i) out.V[static_cast<std::size_t>(c.vertex_original[i])] = V[i];
+  return out;
+}
+
 CanonicalMesh canonical_order(const Mesh& m) {
   CanonicalMesh c;
   const int nv = static_cast<int>(m.nv()), nf = static_cast<int>(m.nf());

@@ -52,6 +52,9 @@ struct CanonicalMesh {
   std::vector<int> face_shift;       // ... whose corner k is input corner (k + face_shift[f]) % 3
 };
 CanonicalMesh canonical_order(const Mesh& m);
+// m with the positions V of c.mesh's vertices (same connectivity as c.mesh, e.g. computed on it) put back in
+// m's own vertex order: how a position-changing operation run in canonical order returns its result.
+Mesh with_canonical_positions(const Mesh& m, const CanonicalMesh& c, const std::vector<Vec3>& V);
 
 // Unnormalised face normal (twice the area times the unit normal).
 Vec3 face_normal_area(const Mesh& m, std::size_t f);

@@ -65,10 +65,7 @@ Mesh sync_surface(const Mesh& m, const WatermarkOptions& o) {
     // Swept in the canonical order, so that the smoothed positions do not depend on the vertex order, rounding
     // included: the detector's pipeline nodes smooth the attacked mesh as it comes, detect() its canonical copy.
     const CanonicalMesh c = canonical_order(m);
-    const Mesh s = attacks::smoothing(c.mesh, o.sync_smoothing).mesh;
-    Mesh out = m;
-    for (std::size_t i = 0; i < s.nv(); ++i) out.V[static_cast<std::size_t>(c.vertex_original[i])] = s.V[i];
-    return out;
+    return with_canonical_positions(m, c, attacks::smoothing(c.mesh, o.sync_smoothing).mesh.V);
   }
   return m;
 }
@@ -368,8 +365,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, s.patches[k].mesh, payload, layout, o.mark);
     });
-    const std::vector<Vec3> moved = transfer(c.mesh, s, marked, o.level, o.transfer);
-    for (std::size_t v = 0; v < moved.size(); ++v) cur.V[static_cast<std::size_t>(c.vertex_original[v])] = moved[v];
+    cur = with_canonical_positions(cur, c, transfer(c.mesh, s, marked, o.level, o.transfer));
     resynchronize();
   }
   e.mesh = std::move(cur);  // the input's vertex order and connectivity
