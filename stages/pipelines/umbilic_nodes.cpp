@@ -107,7 +107,7 @@ double SelectedUmbilics::max_abs_residual() const {
 }
 
 std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std::string& input, unsigned scope,
-                                            std::function<const Mesh&(const NodeInputs&)> mesh_of) {
+                                            std::function<const Mesh&(const NodeInputs&)> mesh_of, bool selection_only) {
   const std::string prep = prefix + "prep", scale = prefix + "scale", select = prefix + "select";
   return {
       {.name = prep,
@@ -119,11 +119,18 @@ std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std
       {.name = scale,
        .inputs = {prep},
        .scope = engine::kNone,
-       .params = {"curvature.scales", "filter."},
+       .params = selection_only ? std::vector<std::string>{"curvature.scales", "filter.", "umbilics."}
+                                : std::vector<std::string>{"curvature.scales", "filter."},
        .replicas = [](const engine::ParamSet& p) { return static_cast<int>(p.list("curvature.scales").size()); },
-       .run = engine::typed([prep](const NodeContext& c, const NodeInputs& in) {
+       .run = engine::typed([prep, selection_only](const NodeContext& c, const NodeInputs& in) {
          const auto& pm = in.get<PreparedMesh>(prep);
          const double pct = c.params.list("curvature.scales")[static_cast<std::size_t>(c.replica)];
+         if (selection_only && !umbilics::SelectionScales(*pm.mesh, select_options(c.params)).used(pct)) {
+           umbilics::ScaleUmbilics s;
+           s.radius_percent = pct;
+           s.skipped = true;
+           return s;
+         }
          curvature::CurvatureField f = pm.estimator->at_radius(pct / 100.0 * pm.diagonal);
          const auto fo = filter_options(c.params);
          if (fo.steps > 0) f = curvature::filter(*pm.mesh, *pm.topology, std::move(f), fo);

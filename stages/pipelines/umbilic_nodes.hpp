@@ -44,8 +44,11 @@ struct SelectedUmbilics {
 };
 
 // Nodes "<prefix>prep", "<prefix>scale" (replicated per scale) and "<prefix>select". `mesh_of` extracts the
-// mesh from the input node's artefact.
+// mesh from the input node's artefact. selection_only: the scale nodes that cannot change the selection
+// (umbilics::SelectionScales) return at once, `skipped` (the watermark's detector needs the selection only;
+// Fig 8.14's chain writes every scale).
 std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std::string& input, unsigned scope,
-                                            std::function<const Mesh&(const engine::NodeInputs&)> mesh_of);
+                                            std::function<const Mesh&(const engine::NodeInputs&)> mesh_of,
+                                            bool selection_only = false);
 
 }  // namespace umbi::app

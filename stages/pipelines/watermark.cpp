@@ -93,7 +93,8 @@ engine::PipelineDecl watermark_pipeline() {
                      }),
                      .cost = 0.5});
   auto smoothed = [](const NodeInputs& in) -> const Mesh& { return in.get<Mesh>("att_smooth"); };
-  for (auto& n : umbilic_nodes("att_", "att_smooth", engine::kAttack, smoothed)) p.nodes.push_back(std::move(n));
+  for (auto& n : umbilic_nodes("att_", "att_smooth", engine::kAttack, smoothed, /*selection_only=*/true))
+    p.nodes.push_back(std::move(n));
   p.nodes.push_back({.name = "detect",
                      .inputs = {"embed", "attack", "att_prep", "att_select"},
                      .scope = engine::kNone,

@@ -19,9 +19,15 @@ UmbilicsResult detect_robust_umbilics(const Mesh& m, const UmbilicsOptions& o) {
   const std::vector<double>& sc = o.curvature.scales_percent;
   UmbilicsResult r;
   r.scales.resize(sc.size());
+  const SelectionScales roles(m, o.select);
   // One slot per scale: the result of each scale is independent of the others and of the thread count.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sc.size(), 1), [&](const tbb::blocked_range<std::size_t>& br) {
     for (std::size_t s = br.begin(); s != br.end(); ++s) {
+      if (o.selection_only && !roles.used(sc[s])) {
+        r.scales[s].radius_percent = sc[s];
+        r.scales[s].skipped = true;
+        continue;
+      }
       curvature::CurvatureField f = est.at_radius(sc[s] / 100.0 * diag);
       if (o.filter.steps > 0) f = curvature::filter(m, t, std::move(f), o.filter);
       r.scales[s] = detect_at_scale(m, t, f, o.detect, chi);

@@ -664,6 +664,20 @@ bool refine_by_jet(const Mesh& m, const Topology& t, const std::vector<Vec3>& no
 
 }  // namespace
 
+SelectionScales::SelectionScales(const Mesh& m, const SelectOptions& o)
+    : diagonal(principal_diagonal(m)),
+      mean_edge(m.nf() > 0 ? mean_edge_length(m) : 0.0),
+      candidate_min(std::max(o.candidate_min_edges * mean_edge / diagonal * 100, o.candidate_min_percent)),
+      candidate_max(o.candidate_max_percent),
+      vote_min_edges(o.vote_min_edges),
+      vote_min_percent(o.vote_min_percent) {}
+
+bool SelectionScales::votes(double pct) const {
+  return pct / 100.0 * diagonal >= vote_min_edges * mean_edge && pct >= vote_min_percent;
+}
+
+bool SelectionScales::candidate(double pct) const { return pct >= candidate_min && pct <= candidate_max; }
+
 std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o) {
   if (!(o.match_percent > 0) || !(o.nms_percent >= 0))
     throw std::invalid_argument("umbilics::select_robust: match_percent must be > 0 and nms_percent >= 0");
@@ -682,13 +696,12 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
     for (auto& g : grids[s]) g.grid = std::make_unique<PointGrid>(g.pts, match);
   }
 
-  const double edge = m.nf() > 0 ? mean_edge_length(m) : 0.0;
+  const SelectionScales roles(m, o);
   // votes[s]: whether scale s confirms umbilics (SelectOptions::vote_*).
   std::vector<char> votes(scales.size(), 0);
   int nvote = 0;
   for (std::size_t s = 0; s < scales.size(); ++s) {
-    votes[s] = scales[s].radius_percent / 100.0 * diag >= o.vote_min_edges * edge &&
-               scales[s].radius_percent >= o.vote_min_percent;
+    votes[s] = roles.votes(scales[s].radius_percent);
     nvote += votes[s];
   }
   // Score (§8.2.4): number of scales (its own included) with an umbilic of the same type within `match`.
@@ -711,13 +724,10 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
   for (const Umbilic& u : all) best = std::max(best, u.score);
   const int keep = std::max(std::min(o.min_score, nvote), best - o.score_slack);
 
-  const double min_percent =
-      std::max(o.candidate_min_edges * (m.nf() > 0 ? mean_edge_length(m) : 0.0) / diag * 100, o.candidate_min_percent);
+  const double min_percent = roles.candidate_min;
   std::vector<const Umbilic*> cand;
-  for (const Umbilic& u : all) {
-    const double r = scales[u.scale].radius_percent;
-    if (u.score >= keep && r >= min_percent && r <= o.candidate_max_percent) cand.push_back(&u);
-  }
+  for (const Umbilic& u : all)
+    if (u.score >= keep && roles.candidate(scales[u.scale].radius_percent)) cand.push_back(&u);
   std::sort(cand.begin(), cand.end(), [&o](const Umbilic* x, const Umbilic* y) {
     if (o.rank_by_score && x->score != y->score) return x->score > y->score;
     const double hx = std::abs(x->H), hy = std::abs(y->H);

@@ -74,6 +74,9 @@ struct ScaleUmbilics {
   int sign_mismatches = 0;         // umbilics whose δ (triangle frame) disagrees in sign with the winding
   int clamped = 0;                 // umbilics whose eq. 8.6 zero fell outside the triangle and was clamped in
   int multiple_windings = 0;       // triangles with winding ±2 (listed twice in raw, same position)
+  // Not estimated (UmbilicsOptions::selection_only): the scale can neither vote nor hold candidates, so its
+  // umbilics could not change select_robust's output; the lists are empty and the residual is not measured.
+  bool skipped = false;
 };
 
 // Detects, classifies and simplifies the umbilics of one curvature field (one scale). The field must have
@@ -163,6 +166,22 @@ struct SelectOptions {
   int max_selected = 0;
 };
 
+// What a scale of a given radius (%) does in select_robust on mesh m: it votes in the scores and/or holds
+// candidates (track_down visits candidate scales only). A scale that does neither cannot change the
+// selection — by default the t = 1 family and 0.2 %, 6 of the 15 scales on bunny00 and horse, a tenth of the
+// stage's time — so callers that want only the selection need not estimate it.
+struct SelectionScales {
+  SelectionScales(const Mesh& m, const SelectOptions& o);
+  bool votes(double radius_percent) const;
+  bool candidate(double radius_percent) const;
+  bool used(double radius_percent) const { return votes(radius_percent) || candidate(radius_percent); }
+  double diagonal = 0;          // principal_diagonal(m): the scales' and distances' unit
+  double mean_edge = 0;         // mean_edge_length(m), 0 on a mesh without faces
+  double candidate_min = 0;     // smallest candidate radius, % (candidate_min_percent or _edges, the larger)
+  double candidate_max = 0;     // largest, %
+  double vote_min_edges = 0, vote_min_percent = 0;
+};
+
 // Scores every simplified umbilic of every scale (number of voting scales, its own included when it votes,
 // with an umbilic of the same type within match distance) and selects the robust ones (keep rule, then NMS
 // in rank order). Output is in rank order (score, then |H|, decreasing; |H| only when !rank_by_score);
@@ -174,6 +193,9 @@ struct UmbilicsOptions {
   curvature::FilterOptions filter;        // eq. 8.16, applied at every scale (steps = 0: none)
   DetectOptions detect;
   SelectOptions select;
+  // Estimate only the scales the selection uses (SelectionScales::used); the others come back `skipped`.
+  // The selected points are the same, bit for bit (the watermark's seeds need nothing else).
+  bool selection_only = false;
 };
 
 struct UmbilicsResult {

@@ -77,7 +77,9 @@ namespace {
 // find bit-identical seeds.
 std::vector<umbilics::Umbilic> seeds_on(const Mesh& geo, const WatermarkOptions& o) {
   const CanonicalMesh c = canonical_order(geo);
-  return umbilics::from_canonical(c, umbilics::detect_robust_umbilics(c.mesh, o.features).selected);
+  umbilics::UmbilicsOptions f = o.features;
+  f.selection_only = true;  // the seeds are the selection; scales that cannot change it are not estimated
+  return umbilics::from_canonical(c, umbilics::detect_robust_umbilics(c.mesh, f).selected);
 }
 
 // synchronize() on an already computed synchronisation surface `geo` of m.

@@ -3,6 +3,8 @@
 // Each case runs all 15 scales (~2–4 s at 10k vertices on 2 cores); the 40k cases are in bench/umbilics.
 #include "umbilics/umbilics.hpp"
 
+#include "../common/shared_data.hpp"
+#include "mesh/io.hpp"
 #include "mesh/random.hpp"
 #include "synthetic/synthetic.hpp"
 
@@ -108,6 +110,46 @@ TEST(RealEstimator, DeterministicAcrossThreadCounts) {
   }
   ASSERT_EQ(one.selected.size(), many.selected.size());
   for (std::size_t i = 0; i < one.selected.size(); ++i) EXPECT_EQ(one.selected[i].position, many.selected[i].position);
+}
+
+// selection_only skips exactly the scales that neither vote nor hold candidates, and the selection is the
+// full run's, bit for bit (the watermark's seeds rely on it). The noisy ellipsoid has umbilics at every scale;
+// on the real mesh the t = 1 family is below an edge, so the skipped scales would hold hundreds.
+TEST(RealEstimator, SelectionOnlySkipsWhatCannotChangeTheSelection) {
+  std::vector<std::pair<std::string, Mesh>> meshes;
+  meshes.emplace_back("ellipsoid", make(Case{{3, 2, 1}, 2500, synthetic::Sampling::jittered, 3.0}));
+  if (const std::string p = testing::shared_mesh("hand-small.off"); !p.empty()) meshes.emplace_back(p, load_mesh(p).mesh);
+  for (const auto& [name, m] : meshes) {
+    SCOPED_TRACE(name);
+    const UmbilicsResult full = detect_robust_umbilics(m, {});
+    UmbilicsOptions o;
+    o.selection_only = true;
+    const UmbilicsResult part = detect_robust_umbilics(m, o);
+    const SelectionScales roles(m, o.select);
+    ASSERT_EQ(part.scales.size(), full.scales.size());
+    int skipped = 0, skipped_umbilics = 0;
+    for (std::size_t s = 0; s < full.scales.size(); ++s) {
+      const bool used = roles.used(full.scales[s].radius_percent);
+      EXPECT_EQ(part.scales[s].skipped, !used) << "radius " << full.scales[s].radius_percent;
+      EXPECT_FALSE(full.scales[s].skipped);
+      if (used) {
+        EXPECT_EQ(part.scales[s].simplified.size(), full.scales[s].simplified.size());
+      } else {
+        skipped += 1;
+        skipped_umbilics += static_cast<int>(full.scales[s].simplified.size());
+      }
+    }
+    EXPECT_GE(skipped, 5);             // the t = 1 family at least
+    EXPECT_GT(skipped_umbilics, 0);    // they had umbilics the selection ignored
+    ASSERT_EQ(part.selected.size(), full.selected.size());
+    ASSERT_FALSE(full.selected.empty());
+    for (std::size_t i = 0; i < full.selected.size(); ++i) {
+      EXPECT_EQ(part.selected[i].position, full.selected[i].position);
+      EXPECT_EQ(part.selected[i].wedge, full.selected[i].wedge);
+      EXPECT_EQ(part.selected[i].score, full.selected[i].score);
+      EXPECT_EQ(part.selected[i].scale, full.selected[i].scale);
+    }
+  }
 }
 
 // Fig 8.2 file: one colour per vertex from curvature_index; on a sphere (κmin = κmax > 0, index 0) every

@@ -160,8 +160,12 @@ TEST(CellFloor, LargestPowerOfTwoOfCellsAtLeastTheFloorWide) {
       EXPECT_GE(n, 2);
       EXPECT_LE(n, cells);
       EXPECT_EQ(n & (n - 1), 0) << n;
-      if (n > 2) EXPECT_GE(range / n, 1.0) << range;
-      if (n < cells) EXPECT_LT(range / (2 * n), 1.0) << range;
+      if (n > 2) {
+        EXPECT_GE(range / n, 1.0) << range;
+      }
+      if (n < cells) {
+        EXPECT_LT(range / (2 * n), 1.0) << range;
+      }
       EXPECT_EQ(floor_cells(range * 3.7, 3.7, cells), n);
     }
 }
