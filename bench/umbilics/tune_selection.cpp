@@ -40,7 +40,7 @@ struct AttackCase {
   const char* type;
   double strength;
 };
-const AttackCase kAttacks[] = {{"noise", 0.1},        {"noise", 0.25},       {"smoothing", 10}, {"smoothing", 30},
+const AttackCase kAttacks[] = {{"noise", 0.05},       {"noise", 0.1},        {"noise", 0.15},       {"noise", 0.25},       {"smoothing", 10}, {"smoothing", 30},
                                {"decimation", 15},    {"decimation", 30},    {"subdivision", 1},
                                {"quantization", 10},  {"cropping", 5}};
 
@@ -150,6 +150,11 @@ std::vector<Variant> variants() {
     char buf[64];
     std::snprintf(buf, sizeof buf, "default, track chance %.2f", ch);
     add(buf, [&](um::SelectOptions& o) { o.track_max_chance = ch; });
+  }
+  for (double k : {0.0, 1.5, 2.0, 3.0}) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "default, noisy fit ratio %.2f", k);
+    add(buf, [&](um::SelectOptions& o) { o.refine_noisy_max_ratio = k; });
   }
   add("default, H order", [](um::SelectOptions& o) { o.rank_by_score = false; });
   add("default, all scales vote", [](um::SelectOptions& o) { o.vote_min_edges = o.vote_min_percent = 0; });

@@ -39,6 +39,9 @@ std::vector<ParamSpec> umbilic_params(const umbilics::UmbilicsOptions& d) {
        "cap on the number of selected umbilics, first in NMS order (0 = none)", 0.0, 1e6, {}},
       {"umbilics.refine_edges", Kind::number, d.select.refine_edges,
        "radius of the final sub-vertex polynomial fit, mean edge lengths (0 = off)", 0.0, 100.0, {}},
+      {"umbilics.refine_noisy_max_ratio", Kind::number, d.select.refine_noisy_max_ratio,
+       "on noisy meshes the larger fit is kept only if its residual is at most this times the smaller one's (0 = always)",
+       0.0, 1000.0, {}},
   };
 }
 
@@ -58,6 +61,7 @@ umbilics::SelectOptions select_options(const engine::ParamSet& p) {
   o.nms_percent = p.number("umbilics.nms");
   o.candidate_min_edges = p.number("umbilics.candidate_min_edges");
   o.refine_edges = p.number("umbilics.refine_edges");
+  o.refine_noisy_max_ratio = p.number("umbilics.refine_noisy_max_ratio");
   o.candidate_max_percent = p.number("umbilics.candidate_max");
   o.candidate_min_percent = p.number("umbilics.candidate_min");
   o.vote_min_edges = p.number("umbilics.vote_min_edges");

@@ -802,7 +802,13 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
           // Heights scattered beyond the fit's own bias: noise. Its effect on the zero falls with the number
           // of vertices fitted, so fit a larger disc from the detected position instead.
           v = u;
-          if (refine_by_jet(m, t, normals, Rn, v)) refine_by_jet(m, t, normals, Rn, v);
+          double res_n = 0;
+          if (refine_by_jet(m, t, normals, Rn, v, &res_n)) {
+            // The larger disc is trusted only where it fits the surface as well as the smaller one, i.e. where
+            // its residual is the noise's and not the shape's; otherwise the detected position is kept.
+            if (o.refine_noisy_max_ratio > 0 && res_n > o.refine_noisy_max_ratio * res) continue;
+            refine_by_jet(m, t, normals, Rn, v);
+          }
         } else {
           refine_by_jet(m, t, normals, R, v);
         }

@@ -152,6 +152,14 @@ struct SelectOptions {
   // (0.05 %). 0 = always refine_edges.
   double refine_noise_edges = 0.004;
   double refine_noisy_edges = 10.0;
+  // ... but only where the larger disc fits as well as the smaller one: its RMS residual at most
+  // refine_noisy_max_ratio × the refine_edges fit's, so that the residual is the noise's and not the shape's
+  // (else the detected position is kept). Measured: on the noisy ellipsoids the ratio is 0.88–1.05; on the
+  // noisy real meshes 1.1–4.8 (Head: a 10-edge disc spans 10 % of its diagonal, across the features), where
+  // the fit moved the points by several % and cost repeatability (tune_selection, noise 0.05 / 0.1 / 0.15 %:
+  // Head 0.78 / 0.83 / 0.67 → 1.00 / 0.94 / 0.78, mean over the nine attacks 0.77 → 0.85; bunny00 0.77 →
+  // 0.78, horse 0.81 → 0.82). 0 = no such check.
+  double refine_noisy_max_ratio = 1.25;
   // Before the fit: move each selected point down the scales (decreasing radius, not below the candidates'
   // smallest scale) to the nearest umbilic of the same type within the matching distance, so its position
   // comes from the finest candidate scale that still shows it (large balls drag the zero ∝ r²).
