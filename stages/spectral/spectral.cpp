@@ -402,6 +402,10 @@ BitLayout bit_layout(std::uint64_t key, int first, int count, int payload_bits) 
   if (first < 1) throw std::invalid_argument("bit_layout: first must be >= 1 (eigenvector 0 is constant), got " + std::to_string(first));
   if (count < 1) throw std::invalid_argument("bit_layout: count must be >= 1, got " + std::to_string(count));
   if (payload_bits < 1) throw std::invalid_argument("bit_layout: payload_bits must be >= 1, got " + std::to_string(payload_bits));
+  // Each patch carries the whole payload (§8.4); with fewer triplets than bits some bits would never be written.
+  if (count < payload_bits)
+    throw std::invalid_argument("bit_layout: " + std::to_string(count) + " triplets cannot carry all " + std::to_string(payload_bits) +
+                                " payload bits");
   BitLayout l;
   l.first = first;
   l.bit_of.resize(static_cast<std::size_t>(count));

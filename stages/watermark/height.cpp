@@ -118,6 +118,10 @@ int height_triplets(const HeightOptions& o) { return o.components / 3; }
 
 spectral::BitLayout height_layout(std::uint64_t key, const HeightOptions& o, int payload_bits) {
   if (height_triplets(o) < 1) throw std::invalid_argument("height triplets: components must be >= 3");
+  if (height_triplets(o) < payload_bits)
+    throw std::invalid_argument("watermark: every patch carries the whole payload, so watermark.bits = " + std::to_string(payload_bits) +
+                                " needs at least " + std::to_string(payload_bits) + " triplets, i.e. watermark.components >= " +
+                                std::to_string(3 * payload_bits) + " (it is " + std::to_string(o.components) + ")");
   return spectral::bit_layout(key, o.first, height_triplets(o), payload_bits);
 }
 

@@ -6,7 +6,7 @@
 using namespace umbi::spectral;
 
 TEST(Layout, EveryBitUsedEvenlyAndKeyDependent) {
-  for (auto [count, bits] : {std::pair{200, 64}, std::pair{64, 64}, std::pair{50, 64}, std::pair{199, 7}}) {
+  for (auto [count, bits] : {std::pair{200, 64}, std::pair{64, 64}, std::pair{65, 64}, std::pair{199, 7}}) {
     const BitLayout l = bit_layout(42, 20, count, bits);
     ASSERT_EQ(static_cast<int>(l.bit_of.size()), count);
     EXPECT_EQ(l.first, 20);
@@ -26,6 +26,7 @@ TEST(Layout, EveryBitUsedEvenlyAndKeyDependent) {
   EXPECT_THROW(bit_layout(1, 0, 10, 4), std::invalid_argument);  // eigenvector 0 is constant
   EXPECT_THROW(bit_layout(1, 1, 0, 4), std::invalid_argument);
   EXPECT_THROW(bit_layout(1, 1, 10, 0), std::invalid_argument);
+  EXPECT_THROW(bit_layout(1, 20, 50, 64), std::invalid_argument);  // a patch must carry every bit
 }
 
 TEST(Vote, SumsSoftValuesPerBit) {

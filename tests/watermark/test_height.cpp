@@ -153,6 +153,21 @@ TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
 
 // The cell floor: a power of two in [2, cells], no cell narrower than the floor unless there are only two,
 // the largest such count, and a function of range/floor only (RST scales both).
+// Every patch carries the whole payload: a band with fewer triplets than payload bits is refused, naming the
+// parameter to change (it used to write only the first bits of the permutation and leave the rest unread).
+TEST(HeightLayout, RefusesABandTooNarrowForThePayload) {
+  HeightOptions o;  // 96 components: 32 triplets
+  EXPECT_NO_THROW(height_layout(42, o, 32));
+  try {
+    height_layout(42, o, 64);
+    FAIL() << "64 bits on 32 triplets accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("watermark.components >= 192"), std::string::npos) << e.what();
+  }
+  o.components = 192;
+  EXPECT_EQ(height_layout(42, o, 64).bit_of.size(), 64u);
+}
+
 TEST(CellFloor, LargestPowerOfTwoOfCellsAtLeastTheFloorWide) {
   for (const int cells : {2, 8, 32})
     for (double range : {0.01, 0.3, 1.0, 1.9, 2.0, 7.5, 31.0, 64.0, 1e3}) {
