@@ -158,7 +158,9 @@ struct SelectOptions {
   // noisy real meshes 1.1–4.8 (Head: a 10-edge disc spans 10 % of its diagonal, across the features), where
   // the fit moved the points by several % and cost repeatability (tune_selection, noise 0.05 / 0.1 / 0.15 %:
   // Head 0.78 / 0.83 / 0.67 → 1.00 / 0.94 / 0.78, mean over the nine attacks 0.77 → 0.85; bunny00 0.77 →
-  // 0.78, horse 0.81 → 0.82). 0 = no such check.
+  // 0.78, horse 0.81 → 0.82). The cost: where the ellipsoid's own shape also misfits the larger disc ((3, 2, 1)
+  // with 1 % noise, ratio 3.5–6.4; (1.6, 1.2, 1) with 1 %, 1.2–1.5) the detected position stays, max error
+  // 0.59 → 1.43 % and 0.21 → 1.08 % of the diagonal, all four still found. 0 = no such check.
   double refine_noisy_max_ratio = 1.25;
   // Before the fit: move each selected point down the scales (decreasing radius, not below the candidates'
   // smallest scale) to the nearest umbilic of the same type within the matching distance, so its position
