@@ -37,7 +37,7 @@ std::vector<ParamSpec> watermark_params() {
        "instead of the Taubin copy (when > 0): implicit fairing halving this wavelength, % of the diagonal", 0.0, 100.0, {}},
       {"watermark.iterations", Kind::integer, static_cast<long long>(d.mark.iterations),
        "correction rounds of the normal-only displacement per patch", 1.0, 1000.0, {}},
-      {"watermark.rounds", Kind::integer, static_cast<long long>(d.rounds), "embed -> blind detect -> re-embed rounds", 1.0, 20.0, {}},
+      {"watermark.rounds", Kind::integer, static_cast<long long>(d.rounds), "embed -> blind detect -> re-embed rounds (stops at the first exact reading)", 1.0, 100.0, {}},
       {"watermark.laplacian", Kind::string, std::string("combinatorial"), "spectral basis: combinatorial (D - A) or normalized (I - D^-1 A)",
        {}, {}, {"combinatorial", "normalized"}},
       {"watermark.detect_agreement", Kind::number, d.detect_agreement,

@@ -107,10 +107,12 @@ struct WatermarkOptions {
   // the transfer reproduces badly: a third of the triplets wrong on Head even at the embedder's own uv).
   int payload_bits = 16;
   // Embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion; the loop stops at the first round the
-  // blind detector reads the payload, so a mesh read early is marked exactly as with fewer rounds). 10: with 6,
-  // three of the 18 closed meshes stayed one or two bits off (elephant, fandisk, hand-small, all read after 8–9
-  // rounds, at MRMS 0.050 / 0.17 / 0.048 % of the diagonal); the others stop after 1–3 rounds either way.
-  int rounds = 10;
+  // blind detector reads the payload, so a mesh read early is marked exactly as with fewer rounds). With 6,
+  // three of the 18 closed meshes stayed one or two bits off with key 0x5eed (elephant, fandisk, hand-small,
+  // read after 8–9 rounds); 20 since session 7, for the key-independence of the coarsest meshes: over keys
+  // k1…k12 (`umbibatch embed`) 10 rounds read hand-small 7, elephant 6 and the default hand 7 of 12, 20 rounds
+  // 11, 10 and 9 (spot and bunny-libigl 12 of 12 in ≤ 6 rounds), at MRMS up to 0.079 % for the late ones.
+  int rounds = 20;
   // The rounds stop once the blind detector reads the payload and its mean patch agreement reaches this
   // (0: at the first exact reading). Agreement is the margin an attack has to eat: a state read exactly with
   // agreement 0.4 (a third of the triplets wrong) falls to the first small perturbation.
