@@ -801,13 +801,18 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
         if (o.refine_noise_edges > 0 && res > noisy) {
           // Heights scattered beyond the fit's own bias: noise. Its effect on the zero falls with the number
           // of vertices fitted, so fit a larger disc from the detected position instead.
+          const Umbilic v6 = v;
           v = u;
           double res_n = 0;
           if (refine_by_jet(m, t, normals, Rn, v, &res_n)) {
             // The larger disc is trusted only where it fits the surface as well as the smaller one, i.e. where
-            // its residual is the noise's and not the shape's; otherwise the detected position is kept.
-            if (o.refine_noisy_max_ratio > 0 && res_n > o.refine_noisy_max_ratio * res) continue;
-            refine_by_jet(m, t, normals, Rn, v);
+            // its residual is the noise's and not the shape's; otherwise the smaller disc's fit is finished.
+            if (o.refine_noisy_max_ratio > 0 && res_n > o.refine_noisy_max_ratio * res) {
+              v = v6;
+              refine_by_jet(m, t, normals, R, v);
+            } else {
+              refine_by_jet(m, t, normals, Rn, v);
+            }
           }
         } else {
           refine_by_jet(m, t, normals, R, v);

@@ -153,14 +153,14 @@ struct SelectOptions {
   double refine_noise_edges = 0.004;
   double refine_noisy_edges = 10.0;
   // ... but only where the larger disc fits as well as the smaller one: its RMS residual at most
-  // refine_noisy_max_ratio × the refine_edges fit's, so that the residual is the noise's and not the shape's
-  // (else the detected position is kept). Measured: on the noisy ellipsoids the ratio is 0.88–1.05; on the
-  // noisy real meshes 1.1–4.8 (Head: a 10-edge disc spans 10 % of its diagonal, across the features), where
-  // the fit moved the points by several % and cost repeatability (tune_selection, noise 0.05 / 0.1 / 0.15 %:
-  // Head 0.78 / 0.83 / 0.67 → 1.00 / 0.94 / 0.78, mean over the nine attacks 0.77 → 0.85; bunny00 0.77 →
-  // 0.78, horse 0.81 → 0.82). The cost: where the ellipsoid's own shape also misfits the larger disc ((3, 2, 1)
-  // with 1 % noise, ratio 3.5–6.4; (1.6, 1.2, 1) with 1 %, 1.2–1.5) the detected position stays, max error
-  // 0.59 → 1.43 % and 0.21 → 1.08 % of the diagonal, all four still found. 0 = no such check.
+  // refine_noisy_max_ratio × the refine_edges fit's, so that the residual is the noise's and not the shape's;
+  // otherwise the refine_edges fit is finished instead. Measured: on the noisy ellipsoids the ratio is
+  // 0.88–1.05 (3 % noise) and 1.2–6.4 (1 %: there the shape's own misfit is comparable); on the noisy real
+  // meshes 1.1–4.8 (Head: a 10-edge disc spans 10 % of its diagonal, across the features), where the 10-edge
+  // fit moved points by several % of the diagonal and cost repeatability (tune_selection, noise 0.05 / 0.1 /
+  // 0.15 %: Head 0.78 / 0.83 / 0.67 → 1.00 / 0.89 / 0.67, mean over the eleven attacks 0.77 → 0.82; bunny00
+  // and horse 0.77 → 0.78, 0.81 → 0.82). Keeping the detected position instead of the 6-edge fit gains more on
+  // Head (0.85) but puts one umbilic of the 2.5k jittered (1.6, 1.2, 1) ellipsoid 2.0 % off. 0 = no check.
   double refine_noisy_max_ratio = 1.25;
   // Before the fit: move each selected point down the scales (decreasing radius, not below the candidates'
   // smallest scale) to the nearest umbilic of the same type within the matching distance, so its position

@@ -76,9 +76,10 @@ TEST_P(RealEstimatorEllipsoid, SelectsExactlyTheFourUmbilics) {
   std::printf("axes (%g,%g,%g) V=%zu %s noise %.0f %% edge: max position error %.4f %% of diagonal\n", c.axes.x(),
               c.axes.y(), c.axes.z(), m.nv(), c.sampling == synthetic::Sampling::regular ? "regular" : "jittered",
               c.noise_percent_of_edge, worst);
-  // 0.2 % of the diagonal on clean meshes (the target, CGAL's vertex-only detector gets 0.17–0.65 %); under
-  // noise the four must still be found, each within the matching distance.
-  EXPECT_LE(worst, c.noise_percent_of_edge > 0 ? SelectOptions{}.match_percent : 0.2);
+  // 0.2 % of the diagonal on clean meshes of 10k vertices and more (the target, CGAL's vertex-only detector gets
+  // 0.17–0.65 %); at 2.5k the set is what is asked, each point within 2 % (bench_umbilics' "hit"); under noise
+  // the four must still be found, each within the matching distance.
+  EXPECT_LE(worst, c.noise_percent_of_edge > 0 ? SelectOptions{}.match_percent : c.vertices >= 10000 ? 0.2 : 2.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(TenK, RealEstimatorEllipsoid,
@@ -90,6 +91,12 @@ INSTANTIATE_TEST_SUITE_P(TenK, RealEstimatorEllipsoid,
                                            // the zeros most (the noisy-fit rule of SelectOptions::refine_*).
                                            Case{{1.6, 1.2, 1}, 10000, synthetic::Sampling::regular, 1.0},
                                            Case{{1.6, 1.2, 1}, 10000, synthetic::Sampling::regular, 3.0}));
+// The coarsest sampling of the table (2.5k vertices), regular and jittered.
+INSTANTIATE_TEST_SUITE_P(Coarse, RealEstimatorEllipsoid,
+                         ::testing::Values(Case{{3, 2, 1}, 2500, synthetic::Sampling::regular, 0.0},
+                                           Case{{3, 2, 1}, 2500, synthetic::Sampling::jittered, 0.0},
+                                           Case{{1.6, 1.2, 1}, 2500, synthetic::Sampling::regular, 0.0},
+                                           Case{{1.6, 1.2, 1}, 2500, synthetic::Sampling::jittered, 0.0}));
 
 // Same bytes whatever the thread count (scales run in parallel, one slot each).
 TEST(RealEstimator, DeterministicAcrossThreadCounts) {
