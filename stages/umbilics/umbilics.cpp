@@ -681,8 +681,9 @@ bool SelectionScales::candidate(double pct) const { return pct >= candidate_min 
 std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o) {
   if (!(o.match_percent > 0) || !(o.nms_percent >= 0))
     throw std::invalid_argument("umbilics::select_robust: match_percent must be > 0 and nms_percent >= 0");
-  const double diag = principal_diagonal(m);  // rotation-invariant, like the curvature scales
-  const double match = std::max(o.match_percent / 100.0 * diag, o.match_edges * (m.nf() > 0 ? mean_edge_length(m) : 0.0));
+  const SelectionScales roles(m, o);
+  const double diag = roles.diagonal;  // rotation-invariant, like the curvature scales
+  const double match = std::max(o.match_percent / 100.0 * diag, o.match_edges * roles.mean_edge);
   const double nms = o.nms_percent / 100.0 * diag;
 
   // Per scale, per type, a grid of positions.
@@ -696,7 +697,6 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
     for (auto& g : grids[s]) g.grid = std::make_unique<PointGrid>(g.pts, match);
   }
 
-  const SelectionScales roles(m, o);
   // votes[s]: whether scale s confirms umbilics (SelectOptions::vote_*).
   std::vector<char> votes(scales.size(), 0);
   int nvote = 0;
@@ -791,9 +791,9 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
   if (o.refine_edges > 0 && !out.empty() && m.nf() > 0) {
     const Topology t = Topology::build(m);
     const std::vector<Vec3> normals = vertex_normals(m);
-    const double R = o.refine_edges * mean_edge_length(m);
-    const double noisy = o.refine_noise_edges * mean_edge_length(m);
-    const double Rn = std::max(o.refine_noisy_edges, o.refine_edges) * mean_edge_length(m);
+    const double R = o.refine_edges * roles.mean_edge;
+    const double noisy = o.refine_noise_edges * roles.mean_edge;
+    const double Rn = std::max(o.refine_noisy_edges, o.refine_edges) * roles.mean_edge;
     for (Umbilic& u : out) {  // a second pass re-centres the fit disc on the first pass's zero
       Umbilic v = u;
       double res = 0;
