@@ -40,9 +40,9 @@ struct AttackCase {
   const char* type;
   double strength;
 };
-const AttackCase kAttacks[] = {{"noise", 0.05},       {"noise", 0.1},        {"noise", 0.15},       {"noise", 0.25},       {"smoothing", 10}, {"smoothing", 30},
-                               {"decimation", 15},    {"decimation", 30},    {"subdivision", 1},
-                               {"quantization", 10},  {"cropping", 5}};
+const AttackCase kAttacks[] = {{"noise", 0.05},      {"noise", 0.1},     {"noise", 0.15},  {"noise", 0.25},
+                               {"smoothing", 10},    {"smoothing", 30},  {"decimation", 15}, {"decimation", 30},
+                               {"subdivision", 1},   {"quantization", 10}, {"cropping", 5}};
 
 template <class T>
 void put(std::ostream& o, const T& x) {

@@ -1,6 +1,7 @@
 #include "pipelines/umbilic_nodes.hpp"
 
 #include <cmath>
+#include <optional>
 
 namespace umbi::app {
 
@@ -129,18 +130,10 @@ std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std
        .run = engine::typed([prep, selection_only](const NodeContext& c, const NodeInputs& in) {
          const auto& pm = in.get<PreparedMesh>(prep);
          const double pct = c.params.list("curvature.scales")[static_cast<std::size_t>(c.replica)];
-         if (selection_only && !umbilics::SelectionScales(*pm.mesh, select_options(c.params)).used(pct)) {
-           umbilics::ScaleUmbilics s;
-           s.radius_percent = pct;
-           s.skipped = true;
-           return s;
-         }
-         curvature::CurvatureField f = pm.estimator->at_radius(pct / 100.0 * pm.diagonal);
-         const auto fo = filter_options(c.params);
-         if (fo.steps > 0) f = curvature::filter(*pm.mesh, *pm.topology, std::move(f), fo);
-         auto s = umbilics::detect_at_scale(*pm.mesh, *pm.topology, f, umbilics::DetectOptions{}, pm.euler);
-         s.radius_percent = pct;
-         return s;
+         std::optional<umbilics::SelectionScales> only;
+         if (selection_only) only.emplace(*pm.mesh, select_options(c.params));
+         return umbilics::umbilics_at_scale(*pm.mesh, *pm.topology, *pm.estimator, pct, filter_options(c.params),
+                                            umbilics::DetectOptions{}, pm.euler, only ? &*only : nullptr);
        }),
        .cost = 3.0},
       {.name = select,

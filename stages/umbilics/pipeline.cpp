@@ -10,29 +10,34 @@
 
 namespace umbi::umbilics {
 
+ScaleUmbilics umbilics_at_scale(const Mesh& m, const Topology& t, const curvature::MultiScaleEstimator& est,
+                                double radius_percent, const curvature::FilterOptions& filter, const DetectOptions& detect,
+                                long euler_characteristic, const SelectionScales* only) {
+  ScaleUmbilics s;
+  if (only && !only->used(radius_percent)) {
+    s.skipped = true;
+  } else {
+    curvature::CurvatureField f = est.at_radius(radius_percent / 100.0 * est.diagonal());
+    if (filter.steps > 0) f = curvature::filter(m, t, std::move(f), filter);
+    s = detect_at_scale(m, t, f, detect, euler_characteristic);
+  }
+  s.radius_percent = radius_percent;
+  return s;
+}
+
 UmbilicsResult detect_robust_umbilics(const Mesh& m, const UmbilicsOptions& o) {
   if (m.empty()) throw std::invalid_argument("umbilics::detect_robust_umbilics: empty mesh");
   const Topology t = Topology::build(m);
   const long chi = summarize_topology(m, t).euler_characteristic;
   const curvature::MultiScaleEstimator est(m, t);
-  const double diag = est.diagonal();
   const std::vector<double>& sc = o.curvature.scales_percent;
   UmbilicsResult r;
   r.scales.resize(sc.size());
   const SelectionScales roles(m, o.select);
   // One slot per scale: the result of each scale is independent of the others and of the thread count.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sc.size(), 1), [&](const tbb::blocked_range<std::size_t>& br) {
-    for (std::size_t s = br.begin(); s != br.end(); ++s) {
-      if (o.selection_only && !roles.used(sc[s])) {
-        r.scales[s].radius_percent = sc[s];
-        r.scales[s].skipped = true;
-        continue;
-      }
-      curvature::CurvatureField f = est.at_radius(sc[s] / 100.0 * diag);
-      if (o.filter.steps > 0) f = curvature::filter(m, t, std::move(f), o.filter);
-      r.scales[s] = detect_at_scale(m, t, f, o.detect, chi);
-      r.scales[s].radius_percent = sc[s];
-    }
+    for (std::size_t s = br.begin(); s != br.end(); ++s)
+      r.scales[s] = umbilics_at_scale(m, t, est, sc[s], o.filter, o.detect, chi, o.selection_only ? &roles : nullptr);
   });
   r.selected = select_robust(m, r.scales, o.select);
   return r;

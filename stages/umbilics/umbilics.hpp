@@ -213,6 +213,13 @@ struct UmbilicsResult {
   std::vector<Umbilic> selected;
 };
 
+// One scale of the chain: eq. 8.4 at radius_percent % of the estimator's diagonal → filter 8.16 (steps > 0) →
+// detection. With `only` given, a scale that selection cannot use (SelectionScales::used) comes back `skipped`
+// without being estimated. Shared by detect_robust_umbilics and the task graph's per-scale nodes.
+ScaleUmbilics umbilics_at_scale(const Mesh& m, const Topology& t, const curvature::MultiScaleEstimator& est,
+                                double radius_percent, const curvature::FilterOptions& filter, const DetectOptions& detect,
+                                long euler_characteristic, const SelectionScales* only = nullptr);
+
 // One shot: topology, multi-scale estimator, for each scale (in parallel, one slot each) estimate →
 // filter → detect, then select_robust. Deterministic whatever the thread count.
 UmbilicsResult detect_robust_umbilics(const Mesh& m, const UmbilicsOptions& o);
