@@ -2,7 +2,8 @@
 // the surface, measured in the quantity the watermark reads — the height coefficients of each patch.
 //   perturbation: "mark" (the default embedding, one round), "noise:P" (uniform noise, P % of the diagonal, on
 //   the unmarked mesh), or "mark+TYPE:S" (embed with `rounds`, then attack the marked mesh: noise, smoothing or
-//   quantization; "same seeds" and "blind" then read the payload from the attacked marked mesh).
+//   quantization, or decimation, subdivision, midpoint and cropping, which change the connectivity; "same seeds"
+//   and "blind" then read the payload from the attacked marked mesh).
 // Reports, for the original mesh's seeds (selected umbilics): how far the nearest re-detected seed is; how many
 // patches (seed triples) are found again; and per eigenvector band the coefficient change of the matched
 // patches relative to the band's rms coefficient — separately for the embedder's own seeds re-partitioned on
@@ -92,7 +93,7 @@ void compare(const char* what, const spectral::SpectralBasis& b, const watermark
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P|mark+TYPE:S, TYPE noise|smoothing|quantization|decimation|subdivision|midpoint] [level=L first=F components=K strength=S iterations=I guard=G rounds=R]\n");
+    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P|mark+TYPE:S, TYPE noise|smoothing|quantization|decimation|subdivision|midpoint|cropping] [level=L first=F components=K strength=S iterations=I guard=G rounds=R]\n");
     return 2;
   }
   const std::string pert = argc > 2 ? argv[2] : "mark";
@@ -161,8 +162,9 @@ int main(int argc, char** argv) {
     a.strength = colon == std::string::npos ? 0.0 : std::atof(at.c_str() + colon + 1);
     // "midpoint": 1-to-4 subdivision that keeps the surface exactly (only the sampling changes).
     if (a.type == "midpoint") a.type = "subdivision", a.scheme = "midpoint";
-    if (a.type != "noise" && a.type != "smoothing" && a.type != "quantization" && a.type != "decimation" && a.type != "subdivision") {
-      std::fprintf(stderr, "mark+TYPE: noise, smoothing, quantization, decimation, subdivision or midpoint\n");
+    if (a.type != "noise" && a.type != "smoothing" && a.type != "quantization" && a.type != "decimation" && a.type != "subdivision" &&
+        a.type != "cropping") {
+      std::fprintf(stderr, "mark+TYPE: noise, smoothing, quantization, decimation, subdivision, midpoint or cropping\n");
       return 2;
     }
     m1 = attacks::apply_attack(m0, a, 11).mesh;
@@ -363,6 +365,23 @@ int main(int argc, char** argv) {
     virt_lost += i >= S0.size() && pmap[i] < 0;
   }
   std::printf("virtual seeds %d → %d, lost %d\n", s0.partition.virtual_seeds, s1.partition.virtual_seeds, virt_lost);
+  if (std::getenv("STUDY_VERBOSE")) {
+    // Each virtual seed of the attacked mesh: its nearest reference seed, and its distance to the attacked
+    // mesh's border (cropping), so that a cascade far from the cut shows.
+    std::vector<Vec3> border;
+    const Topology tb = Topology::build(m1);
+    for (std::size_t e = 0; e < tb.num_edges(); ++e)
+      if (tb.is_boundary_edge(e)) border.push_back(m1.V[tb.edges[e][0]]);
+    for (std::size_t j = S1.size(); j < s1.partition.seeds.size(); ++j) {
+      const Vec3 p = geodesic::position(m1, s1.partition.seeds[j]);
+      double near = 1e300, edge = 1e300;
+      for (std::size_t i = 0; i < s0.partition.seeds.size(); ++i)
+        near = std::min(near, (p - geodesic::position(m0, s0.partition.seeds[i])).norm());
+      for (const Vec3& q : border) edge = std::min(edge, (p - q).norm());
+      std::printf("  virtual %2zu: nearest reference seed %.3f %%, border %s\n", j, 100 * near / diag,
+                  border.empty() ? "none" : (std::to_string(100 * edge / diag) + " %").c_str());
+    }
+  }
   compare("blind", *b, s0, s1, pmap, o.mark.first);
   report("blind", s1);
 }
