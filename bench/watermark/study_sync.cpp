@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
     else if (k == "fair") o.sync_fairing.wavelength_percent = v;
     else if (k == "margin") o.partition.circle_margin = v;
     else if (k == "clip") o.partition.clip_circles = v != 0;
+    else if (k == "cover") o.partition.cover_radius_percent = v;
     else if (k == "soft") o.soft_votes = v != 0;
     else if (k == "fairsteps") o.sync_fairing.steps = static_cast<int>(v);
     else if (k == "lambda") o.sync_smoothing.lambda = v;

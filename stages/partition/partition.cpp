@@ -640,7 +640,14 @@ Partition partition(const Mesh& m, const Topology& t, const std::vector<geo::Sur
                     const PartitionOptions& o, PartitionCache& reuse) {
   if (t.face_edges.size() != m.nf()) throw std::invalid_argument("partition: topology does not match the mesh");
   if (!(o.circle_margin > 1.0)) throw std::invalid_argument("partition: circle_margin must be > 1");
+  if (!(o.cover_radius_percent >= 0) || !std::isfinite(o.cover_radius_percent))
+    throw std::invalid_argument("partition: cover_radius_percent must be >= 0");
   std::vector<geo::SurfacePoint> cur = seeds;
+  if (o.cover_radius_percent > 0 && m.nf() > 0) {
+    geo::GeodesicOptions g = o.geodesic;
+    g.max_distance = kInf;
+    cur = geo::add_virtual_seeds(m, t, seeds, o.cover_radius_percent / 100.0 * principal_diagonal(m), g);
+  }
   PatchCache& cache = reuse.impl->patches;
   const double total_area = surface_area(m);
   // Option: a virtual seed that does not shrink the largest uncovered region (by ≥ 5 %) is withdrawn and the

@@ -56,6 +56,12 @@ struct PartitionOptions {
   // Radius of the geodesic circle patch around a centroid, as a multiple of the distance from the centroid to
   // its farthest seed (dimensionless, > 1 so that the seeds lie strictly inside the disk).
   double circle_margin = 1.3;
+  // Virtual seeds before the coverage rounds, by farthest-point sampling from the given seeds until every vertex
+  // is within this geodesic radius of a seed (geodesic::add_virtual_seeds), % of the principal diagonal; 0 = none.
+  // The rounds below place each virtual seed from the previous round's coverage, so a small change of one input
+  // seed cascades through them over the whole mesh; farthest points land first on the extremities, which a
+  // change elsewhere does not move (see the README's watermark section).
+  double cover_radius_percent = 0;
   // Rounds of "add a virtual seed in the largest uncovered region and recompute" (0: never add seeds).
   int max_virtual_rounds = 6;
   // An uncovered region (connected faces no curved triangle claims) triggers a virtual seed when its area

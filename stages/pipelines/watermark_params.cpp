@@ -46,6 +46,9 @@ std::vector<ParamSpec> watermark_params() {
        "vote across patches with the soft sums (distance of each triplet to its cell border) instead of hard bits", {}, {}, {}},
       {"partition.circle_margin", Kind::number, d.partition.circle_margin,
        "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
+      {"partition.cover_radius", Kind::number, d.partition.cover_radius_percent,
+       "virtual seeds first by farthest points from the seeds until all is within this geodesic radius, % of the diagonal (0: none)",
+       0.0, 100.0, {}},
       {"partition.virtual_rounds", Kind::integer, static_cast<long long>(d.partition.max_virtual_rounds),
        "rounds adding a virtual seed in the largest uncovered region", 0.0, 100.0, {}},
       {"partition.clip_circles", Kind::boolean, d.partition.clip_circles,
@@ -77,6 +80,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.detect_agreement = p.number("watermark.detect_agreement");
   o.soft_votes = p.boolean("watermark.soft_votes");
   o.partition.circle_margin = p.number("partition.circle_margin");
+  o.partition.cover_radius_percent = p.number("partition.cover_radius");
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));
   o.partition.drop_remnants = p.boolean("partition.drop_remnants");
   o.partition.clip_circles = p.boolean("partition.clip_circles");

@@ -94,6 +94,14 @@ struct WatermarkOptions {
   // (configs/sweep_sync.yaml) and reads the payload on 15 of the 17 closed meshes of
   // configs/watermark_closed.yaml (hand and hand-small one bit off, read after 13 and 18 rounds with rounds = 20)
   // where the default reads all 17, at a higher MRMS on several meshes (man 0.059 % against 0.015): off.
+  // partition.cover_radius_percent (farthest-point virtual seeds before the coverage rounds) stays 0. The rounds
+  // place each virtual seed from the previous round's coverage, so one umbilic seed moved by an attack can
+  // cascade through them: horse, cropping 1 % (study_sync, key 7): 9 of 10 umbilic seeds re-found, 14 of 25
+  // virtual seeds new, most 40–80 % of the diagonal from the cut, 4 of 37 patches found again, BER 0.44; with
+  // cover 25 % (farthest points land first on hooves, ears and tail) 34 of 39 patches, BER 0. But in
+  // configs/fig8_15.yaml (another key and cut) cover 25 % recovers no more cells and loses Horse's noise
+  // 0.01 % and Head's BER ≤ 0.1 at noise 0.02 %; smaller radii add seeds everywhere and the small patches read
+  // worse (Head, 10 %: 118 patches, nothing read after noise 0.02 %).
   partition::PartitionOptions partition = [] {
     partition::PartitionOptions p;
     p.triangle_maps = false;

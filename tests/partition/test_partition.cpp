@@ -15,6 +15,7 @@
 #include "../common/shared_data.hpp"
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -270,6 +271,44 @@ TEST(Partition, ReorderGivesTheSamePartitionAndRemesh) {
   clip.clip_circles = true;
   clip.triangle_maps = false;
   expect_same_partition_after_reorder(surface(syn::Shape::blob, 6000), 24, "blob, clipped circles", clip);
+}
+
+// PartitionOptions::cover_radius_percent: farthest-point virtual seeds before the coverage rounds. On an
+// elongated ellipsoid seeded at one end only: the given seeds come first and unchanged, virtual seeds fill the
+// rest, every vertex ends within the radius of a seed, and the first virtual seed is the far tip — an
+// extremity, which stays where it is when a given seed moves. (The ones after it are placed between the
+// earlier ones, a chain along the axis here: moving a given seed by a few edges moved all of them, so the
+// stability is that of the extremities, which is what the watermark's protrusions get.)
+TEST(Partition, CoverRadiusVirtualSeedsReachEverywhereFromTheExtremities) {
+  syn::SurfaceOptions so;
+  so.shape = syn::Shape::ellipsoid;
+  so.axes = Vec3(4.0, 1.0, 1.0);
+  so.vertices = 6000;
+  so.sampling = syn::Sampling::jittered;
+  const Mesh m = syn::make_surface(so);
+  const Topology t = Topology::build(m);
+  std::vector<int> byx(m.nv());
+  std::iota(byx.begin(), byx.end(), 0);
+  std::sort(byx.begin(), byx.end(), [&](int a, int b) { return m.V[a].x() < m.V[b].x(); });
+  const std::vector<geo::SurfacePoint> seeds = {geo::vertex_point(m, t, byx[0]), geo::vertex_point(m, t, byx[60]),
+                                                geo::vertex_point(m, t, byx[120])};
+  part::PartitionOptions o;
+  o.cover_radius_percent = 25;
+  const double radius = 0.25 * principal_diagonal(m), edge = mean_edge_length(m);
+  const Vec3 tip = m.V[byx.back()];
+  for (int moved : {120, 300}) {  // the third seed as given, then about three edges farther along the axis
+    std::vector<geo::SurfacePoint> s = seeds;
+    s[2] = geo::vertex_point(m, t, byx[moved]);
+    const part::Partition p = part::partition(m, t, s, o);
+    ASSERT_GE(p.seeds.size(), s.size() + 2);
+    for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(geo::position(m, p.seeds[i]), geo::position(m, s[i]));
+    EXPECT_EQ(p.virtual_seeds, static_cast<int>(p.seeds.size() - s.size()));
+    const geo::GeodesicField f = geo::propagate(m, t, p.seeds);
+    EXPECT_LE(*std::max_element(f.distance.begin(), f.distance.end()), radius * (1 + 1e-9));
+    EXPECT_LE((geo::position(m, p.seeds[s.size()]) - tip).norm(), 2 * edge) << "third seed at x-rank " << moved;
+    std::printf("cover 25 %%, third seed at x-rank %d: %d virtual seeds, %zu patches\n", moved, p.virtual_seeds,
+                p.patches.size());
+  }
 }
 
 // PartitionCache: circle patches of an earlier call are reused, the result is that of a fresh call (here after
