@@ -209,7 +209,9 @@ TEST(Partition, RealMeshesCoverageGenusBijectivity) {
     // Euler (2k − 4 + 4g curved triangles, k counting virtual seeds): exact where the Voronoi diagram is clean,
     // within 10 % where thin parts make junctions merge (measured: fertility 126 vs 136, hand-small 57 vs 62).
     const double expected = 2.0 * static_cast<double>(c.p.seeds.size()) - 4 + 4 * ts.genus;
-    if (mm.closed) EXPECT_NEAR(static_cast<double>(c.p.patches.size()), expected, 0.1 * expected) << mm.file;
+    if (mm.closed) {
+      EXPECT_NEAR(static_cast<double>(c.p.patches.size()), expected, 0.1 * expected) << mm.file;
+    }
     // Curved triangles are topological disks (measured: at most 2 exceptions per mesh, merged pieces).
     EXPECT_LE(ck.non_disk, 2) << mm.file;
     ++done;
