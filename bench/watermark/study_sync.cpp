@@ -370,9 +370,8 @@ int main(int argc, char** argv) {
     // Each virtual seed of the attacked mesh: its nearest reference seed, and its distance to the attacked
     // mesh's border (cropping), so that a cascade far from the cut shows.
     std::vector<Vec3> border;
-    const Topology tb = Topology::build(m1);
-    for (std::size_t e = 0; e < tb.num_edges(); ++e)
-      if (tb.is_boundary_edge(e)) border.push_back(m1.V[tb.edges[e][0]]);
+    for (std::size_t e = 0; e < t1.num_edges(); ++e)
+      if (t1.is_boundary_edge(e)) border.push_back(m1.V[t1.edges[e][0]]);
     for (std::size_t j = S1.size(); j < s1.partition.seeds.size(); ++j) {
       const Vec3 p = geodesic::position(m1, s1.partition.seeds[j]);
       double near = 1e300, edge = 1e300;
