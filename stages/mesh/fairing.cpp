@@ -20,34 +20,10 @@ Mesh fair(const Mesh& m, const FairingOptions& o) {
   const double lambda = o.wavelength_percent / 100 * principal_diagonal(m);
   const double k0 = 2 * std::numbers::pi / lambda;
   const double tau = (std::pow(2.0, 1.0 / o.steps) - 1) / (k0 * k0);
-  std::vector<Eigen::Triplet<double>> tr;
-  tr.reserve(m.nf() * 9);
-  Eigen::VectorXd mass = Eigen::VectorXd::Zero(n);
-  for (const Face& f : m.F) {
-    const Vec3 p[3] = {m.V[f[0]], m.V[f[1]], m.V[f[2]]};
-    const double area2 = (p[1] - p[0]).cross(p[2] - p[0]).norm();
-    // A degenerate face has no area and no well-defined angles: it contributes neither mass nor stiffness.
-    const double scale = std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm(), (p[0] - p[2]).squaredNorm()});
-    if (!(area2 > 1e-12 * scale)) continue;
-    for (int c = 0; c < 3; ++c) mass[f[c]] += area2 / 6;
-    // The P1 stiffness matrix: edge (i, j) opposite corner c weighs cot(angle at c)/2 (positive semi-definite
-    // for any triangulation, so M + τL is positive definite).
-    for (int c = 0; c < 3; ++c) {
-      const int i = f[(c + 1) % 3], j = f[(c + 2) % 3];
-      const Vec3 a = m.V[i] - p[c], b = m.V[j] - p[c];
-      const double w = 0.5 * a.dot(b) / area2;
-      tr.emplace_back(i, j, -tau * w);
-      tr.emplace_back(j, i, -tau * w);
-      tr.emplace_back(i, i, tau * w);
-      tr.emplace_back(j, j, tau * w);
-    }
-  }
-  // An isolated or degenerate-only vertex keeps its position (unit mass, no stiffness).
-  for (Eigen::Index v = 0; v < n; ++v)
-    if (!(mass[v] > 0)) mass[v] = 1;
-  for (Eigen::Index v = 0; v < n; ++v) tr.emplace_back(v, v, mass[v]);
-  Eigen::SparseMatrix<double> A(n, n);
-  A.setFromTriplets(tr.begin(), tr.end());
+  const CotanLaplacian op = cotan_laplacian(m);
+  const Eigen::VectorXd& mass = op.mass;
+  Eigen::SparseMatrix<double> A = tau * op.stiffness;
+  for (Eigen::Index v = 0; v < n; ++v) A.coeffRef(v, v) += mass[v];
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
   if (ldlt.info() != Eigen::Success) throw std::runtime_error("implicit_fairing: sparse factorisation failed");
   Eigen::MatrixXd X(n, 3);
@@ -63,6 +39,36 @@ Mesh fair(const Mesh& m, const FairingOptions& o) {
 }
 
 }  // namespace
+
+CotanLaplacian cotan_laplacian(const Mesh& m) {
+  const auto n = static_cast<Eigen::Index>(m.nv());
+  std::vector<Eigen::Triplet<double>> tr;
+  tr.reserve(m.nf() * 12);
+  CotanLaplacian out;
+  out.mass = Eigen::VectorXd::Zero(n);
+  for (const Face& f : m.F) {
+    const Vec3 p[3] = {m.V[f[0]], m.V[f[1]], m.V[f[2]]};
+    const double area2 = (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    // A degenerate face has no area and no well-defined angles: it contributes neither mass nor stiffness.
+    const double scale = std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm(), (p[0] - p[2]).squaredNorm()});
+    if (!(area2 > 1e-12 * scale)) continue;
+    for (int c = 0; c < 3; ++c) out.mass[f[c]] += area2 / 6;
+    for (int c = 0; c < 3; ++c) {
+      const int i = f[(c + 1) % 3], j = f[(c + 2) % 3];
+      const Vec3 a = m.V[i] - p[c], b = m.V[j] - p[c];
+      const double w = 0.5 * a.dot(b) / area2;
+      tr.emplace_back(i, j, -w);
+      tr.emplace_back(j, i, -w);
+      tr.emplace_back(i, i, w);
+      tr.emplace_back(j, j, w);
+    }
+  }
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (!(out.mass[v] > 0)) out.mass[v] = 1;
+  out.stiffness.resize(n, n);
+  out.stiffness.setFromTriplets(tr.begin(), tr.end());
+  return out;
+}
 
 Mesh implicit_fairing(const Mesh& m, const FairingOptions& o) {
   if (!(o.wavelength_percent >= 0) || !std::isfinite(o.wavelength_percent))

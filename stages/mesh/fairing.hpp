@@ -8,7 +8,19 @@
 // that (watermark.hpp, WatermarkOptions::sync_fairing).
 #include "mesh/mesh.hpp"
 
+#include <Eigen/Sparse>
+
 namespace umbi {
+
+// The P1 finite-element Laplacian of a mesh: the cotangent stiffness matrix L (edge (i, j) opposite corner c
+// weighs cot(angle at c)/2; positive semi-definite for any triangulation) and the lumped (barycentric) mass
+// matrix M (a third of the adjacent faces' area per vertex). Assembled in face order (deterministic). A
+// degenerate face contributes neither; a vertex with no mass gets mass 1 (no stiffness ties it).
+struct CotanLaplacian {
+  Eigen::SparseMatrix<double> stiffness;
+  Eigen::VectorXd mass;
+};
+CotanLaplacian cotan_laplacian(const Mesh& m);
 
 struct FairingOptions {
   // Surface wavelength damped to half, % of the bounding-box diagonal: the `steps` steps together damp a

@@ -31,6 +31,9 @@ std::vector<ParamSpec> watermark_params() {
       {"watermark.edge_guard", Kind::number, d.mark.edge_guard, "the mark fades to 0 on the patch sides over this barycentric width", 0.0, 0.333, {}},
       {"watermark.transfer", Kind::string, std::string(d.transfer == watermark::Transfer::kLeastSquares ? "least_squares" : "interpolate"),
        "marked lattices to the original vertices: least_squares or interpolate", {}, {}, {"least_squares", "interpolate"}},
+      {"watermark.transfer_bending", Kind::number, d.transfer_bending,
+       "least_squares: weight of the thin-plate energy of the vertex displacement (spreads the mark between the pinned vertices; 0: none)",
+       0.0, 1e6, {}},
       {"watermark.sync_smoothing", Kind::integer, static_cast<long long>(d.sync_smoothing.iterations),
        "Taubin iterations of the copy the seeds and partition are computed on (0: the mesh itself)", 0.0, 10000.0, {}},
       {"watermark.sync_fairing", Kind::number, d.sync_fairing.wavelength_percent,
@@ -72,6 +75,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.mark.corner_guard = p.number("watermark.corner_guard");
   o.mark.edge_guard = p.number("watermark.edge_guard");
   o.transfer = p.string("watermark.transfer") == "interpolate" ? watermark::Transfer::kInterpolate : watermark::Transfer::kLeastSquares;
+  o.transfer_bending = p.number("watermark.transfer_bending");
   o.sync_smoothing.iterations = static_cast<int>(p.integer("watermark.sync_smoothing"));
   o.sync_fairing.wavelength_percent = p.number("watermark.sync_fairing");
   o.mark.iterations = static_cast<int>(p.integer("watermark.iterations"));

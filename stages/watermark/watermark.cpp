@@ -1,5 +1,7 @@
 #include "watermark/watermark.hpp"
 
+#include "mesh/fairing.hpp"
+
 #include "mesh/random.hpp"
 #include "metrics/metrics.hpp"
 
@@ -256,7 +258,9 @@ std::vector<Vec3> transfer_interpolate(const Mesh& m, const Synchronized& s, con
 
 }  // namespace
 
-std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level, Transfer mode) {
+std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level, Transfer mode,
+                           double bending) {
+  if (!(bending >= 0) || !std::isfinite(bending)) throw std::invalid_argument("watermark::transfer: bending must be a finite number >= 0");
   if (marked.size() != s.patches.size()) throw std::invalid_argument("watermark::transfer: one marked lattice per patch expected");
   if (mode == Transfer::kInterpolate) return transfer_interpolate(m, s, marked, level);
   // Tikhonov weight relative to the mean diagonal of BᵀB: small enough to reproduce the mark where the mesh
@@ -308,6 +312,21 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
   mean_diag = std::max(mean_diag / std::max(nv, 1), 1e-30);
   Eigen::SparseMatrix<double> I(nv, nv);
   I.setIdentity();
+  // Only the vertices in excess of the lattice points need it: on a mesh coarser than its lattices every
+  // vertex is pinned, and smoothness would only fight the fit (the band's shortest wavelengths are a few
+  // edges of such a mesh; the coarsest closed meshes, hand and hand-small, then no longer read).
+  const double excess = 1.0 - static_cast<double>(rhs.size()) / std::max(nv, 1);
+  if (bending > 0 && excess > 0) {
+    // Thin-plate energy ∫|Δδ|² ≈ δᵀ L M⁻¹ L δ: the vertices no lattice point pins follow their neighbours
+    // smoothly instead of staying put (spikes); scaled so that its trace is bending × excess times the data
+    // term's.
+    const CotanLaplacian op = cotan_laplacian(m);
+    const Eigen::SparseMatrix<double> K =
+        Eigen::SparseMatrix<double>(op.stiffness.transpose()) * (op.mass.cwiseInverse().asDiagonal() * op.stiffness);
+    double trace_k = 0;
+    for (int v = 0; v < nv; ++v) trace_k += K.coeff(v, v);
+    if (trace_k > 0) N += (bending * excess * mean_diag * nv / trace_k) * K;
+  }
   N += (kRidge * mean_diag) * I;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(N);
   if (solver.info() != Eigen::Success) throw std::runtime_error("watermark::transfer: normal equations could not be factorised");
@@ -367,7 +386,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, s.patches[k].mesh, payload, layout, o.mark);
     });
-    cur = with_canonical_positions(cur, c, transfer(c.mesh, s, marked, o.level, o.transfer));
+    cur = with_canonical_positions(cur, c, transfer(c.mesh, s, marked, o.level, o.transfer, o.transfer_bending));
     resynchronize();
   }
   e.mesh = std::move(cur);  // the input's vertex order and connectivity

@@ -128,6 +128,15 @@ struct WatermarkOptions {
   // Least squares: at the embedder's own uv 10 % of the triplets are read wrong on Head, against 16 % with
   // the interpolation (the mesh is not much finer than the lattice: 312 vertices a patch for 561 points).
   Transfer transfer = Transfer::kLeastSquares;
+  // Least squares only: weight of the thin-plate (bending) energy δᵀ L M⁻¹ L δ of the vertices' normal
+  // displacement δ (L cotangent stiffness, M lumped mass), relative to the data term (traces equalised), times
+  // the fraction of vertices in excess of the lattice points (0 on a mesh coarser than its lattices). Each
+  // lattice point pins only the three vertices of the face it falls in; without a smoothness term every
+  // vertex between them stays put, so on a mesh finer than the lattices the mark becomes a field of spikes
+  // that a re-sampling or a smoothing does not read back (horse: 63 % of the displacement energy on 1 % of the
+  // vertices, one vertex moved by 1.1 % of the diagonal for an MRMS of 0.019 %). 10 by default (README,
+  // "Transfer"); 0 = the plain ridge-regularised fit.
+  double transfer_bending = 10.0;
   // A watermark is declared present when the patches' mean agreement with the decoded payload reaches this
   // (1 = every patch reads the same payload; ≈ 1/√patches on an unmarked mesh).
   double detect_agreement = 0.75;
@@ -209,8 +218,10 @@ Embedding embed(const Mesh& m, std::uint64_t key, const std::vector<std::uint8_t
 // s.patches[k].mesh.V): kInterpolate — at each vertex's uv in the patches containing it; kLeastSquares — so that
 // re-sampling each patch at its lattice parameters gives the displacement back, in the regularised
 // least-squares sense (Fig. 8.13; see the header comment). Returns the new vertex positions.
+// bending (kLeastSquares only, ≥ 0): weight of the thin-plate energy of the normal displacement, see
+// WatermarkOptions::transfer_bending.
 std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level,
-                           Transfer mode = Transfer::kInterpolate);
+                           Transfer mode = Transfer::kInterpolate, double bending = 0.0);
 
 // The key of a user-given string (CLI --key): hash_string, so any text is a key.
 std::uint64_t key_from_string(const std::string& key);

@@ -29,6 +29,24 @@ std::vector<umbilics::Umbilic> farthest_seeds(const Mesh& m, const Topology& t, 
   return out;
 }
 
+// Every lattice of s lifted radially by the factor 1 + eps (the sphere's normal direction).
+std::vector<std::vector<Vec3>> lifted_lattices(const watermark::Synchronized& s, double eps) {
+  std::vector<std::vector<Vec3>> marked;
+  for (const auto& p : s.patches) {
+    marked.push_back(p.mesh.V);
+    for (auto& x : marked.back()) x *= 1 + eps;
+  }
+  return marked;
+}
+
+// The sphere partitioned between 12 farthest-point seeds at the given remesh level.
+watermark::Synchronized sphere_partition(const Mesh& m, int level) {
+  const Topology t = Topology::build(m);
+  watermark::WatermarkOptions o;
+  o.level = level;
+  return watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
+}
+
 Mesh sphere(int vertices) {
   synthetic::SurfaceOptions so;
   so.shape = synthetic::Shape::sphere;
@@ -64,11 +82,7 @@ TEST_P(Transfer, UnchangedLatticeMovesNothing) {
 // two patches' triangles overlap, which a guarded mark avoids by vanishing on the sides), never tangentially.
 TEST_P(Transfer, RadialLiftIsReproducedAlongNormals) {
   const double eps = 1e-3;
-  std::vector<std::vector<Vec3>> marked;
-  for (const auto& p : s.patches) {
-    marked.push_back(p.mesh.V);
-    for (auto& x : marked.back()) x *= 1 + eps;
-  }
+  const auto marked = lifted_lattices(s, eps);
   const auto out = watermark::transfer(m, s, marked, o.level, GetParam());
   std::vector<double> rel;
   for (std::size_t v = 0; v < m.nv(); ++v) {
@@ -85,6 +99,45 @@ TEST_P(Transfer, RadialLiftIsReproducedAlongNormals) {
   // are not moved at all, which the tail shows (measured: median 0.034, 90th percentile 0.47).
   EXPECT_LT(median, 0.1);
   EXPECT_LT(p80, 0.35);
+}
+
+// A mesh finer than its lattices (4000 vertices, level 3: 45 points a patch): each lattice point pins only the
+// three vertices of its face. The plain least-squares fit leaves every other vertex where it was, so a smooth
+// lift of the lattices becomes a field of spikes; the thin-plate term (WatermarkOptions::transfer_bending)
+// makes the unpinned vertices follow their neighbours.
+TEST(TransferBending, UnpinnedVerticesFollowTheLatticeOnAFinerMesh) {
+  const Mesh m = sphere(4000);
+  const int level = 3;
+  const auto s = sphere_partition(m, level);
+  const double eps = 1e-3;
+  const auto marked = lifted_lattices(s, eps);
+  auto quantiles = [&](double bending) {
+    const auto out = watermark::transfer(m, s, marked, level, watermark::Transfer::kLeastSquares, bending);
+    std::vector<double> lift;
+    for (std::size_t v = 0; v < m.nv(); ++v) lift.push_back((out[v] - m.V[v]).dot(m.V[v].normalized()) / eps);
+    std::sort(lift.begin(), lift.end());
+    return std::array<double, 3>{lift[lift.size() / 10], lift[lift.size() / 2], lift.back()};
+  };
+  const auto plain = quantiles(0), bent = quantiles(10);
+  std::printf("lift / eps, 10th percentile, median, max: plain %.3f %.3f %.3f, bending 10 %.3f %.3f %.3f\n", plain[0], plain[1],
+              plain[2], bent[0], bent[1], bent[2]);
+  EXPECT_LT(plain[0], 0.5);  // the spikes: a tenth of the vertices barely moved
+  EXPECT_GT(bent[0], 0.8);   // with the bending term (nearly) every vertex carries the lift
+  EXPECT_LT(std::abs(bent[1] - 1), 0.1);
+  EXPECT_LT(bent[2], 1.3);  // and none overshoots
+  EXPECT_THROW(watermark::transfer(m, s, marked, level, watermark::Transfer::kLeastSquares, -1), std::invalid_argument);
+}
+
+// On a mesh coarser than its lattices (the same sphere at level 5: 561 points a patch) every vertex is pinned
+// and the bending term is left out: the same bits as the plain fit.
+TEST(TransferBending, CoarserMeshThanTheLatticesIsUntouched) {
+  const Mesh m = sphere(4000);
+  const int level = 5;
+  const auto s = sphere_partition(m, level);
+  const auto marked = lifted_lattices(s, 1e-3);
+  ASSERT_GT(s.patches.size() * s.patches.front().mesh.nv(), m.nv());
+  EXPECT_EQ(watermark::transfer(m, s, marked, level, watermark::Transfer::kLeastSquares, 10),
+            watermark::transfer(m, s, marked, level, watermark::Transfer::kLeastSquares, 0));
 }
 
 // The real chain, blind, from scratch, on a small real mesh (Fig 8.15's "no attack" column), plus the
