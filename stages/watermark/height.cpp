@@ -217,10 +217,15 @@ std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& pa
     const Vec3 z = f.axes.row(2).transpose();
     for (int v = 0; v < nv; ++v) {
       const int p = perm[v];
-      // Along the normal, by the amount whose height component is dh: cos(n, z) is ≥ 0.3 on any lattice a
-      // harmonic map can produce from a disk, and the clamp keeps a folded corner from exploding.
-      const double nz = std::max(normals[p].dot(z), 0.3);
-      cur[p] += (dh[v] / nz) * normals[p];
+      // Along the normal, by the amount whose height component is dh, dh / cos(n, z), where |cos(n, z)| ≥
+      // kGrazing; below, dh·cos/kGrazing², which vanishes with the cosine and keeps its sign. Where the lattice
+      // turns away from the patch plane (a crease, a fold: cos < 0) a motion along +n lowers the height, and
+      // the former clamp max(cos, 0.3) moved such points the wrong way by 3.3 dh, which the correction
+      // iterations and the re-embedding rounds then fought (fandisk: MRMS 0.16 % of the diagonal and 7 rounds,
+      // 0.034 % and 2 rounds now; fertility 0.14 → 0.020 %).
+      constexpr double kGrazing = 0.3;
+      const double nz = normals[p].dot(z);
+      cur[p] += (std::abs(nz) >= kGrazing ? dh[v] / nz : dh[v] * nz / (kGrazing * kGrazing)) * normals[p];
     }
   }
   return cur;

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -149,6 +151,45 @@ TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
   const Eigen::VectorXd a = low(patch), b = low(out);
   EXPECT_LT((a - b).norm(), 0.02 * a.norm()) << (a - b).norm() << " of " << a.norm();
   EXPECT_EQ(canonical_rotation(*basis, patch, o.first), canonical_rotation(*basis, out, o.first));
+}
+
+// A patch folded over itself in its middle: the cross-section along x is the curve (x − 0.25 sin 2π(x − ½),
+// 0.3 cos 2π(x − ½)), which runs backwards around x = ½, so there the normals turn away from the patch plane
+// (cos(n, z) < 0) and a motion along +n lowers the height. The embedding must still write the payload, and
+// without spikes (the former clamp max(cos, 0.3) moved those points the wrong way by 3.3× the height change).
+TEST(GuardedEmbedding, FoldedPatchIsMarkedWithoutSpikes) {
+  Mesh patch = remesh::regular_triangle(5);
+  for (Vec3& p : patch.V) {
+    const double x = p.x() + 0.5 * p.y(), y = std::sqrt(3.0) / 2 * p.y(), a = 2 * std::numbers::pi * (x - 0.5);
+    p = Vec3(x - 0.25 * std::sin(a), y, 0.3 * std::cos(a) + 0.02 * std::sin(9 * x) * std::cos(7 * y));
+  }
+  {
+    const auto n = vertex_normals(patch);
+    const Vec3 z = spectral::patch_frame(patch, 0).axes.row(2).transpose();
+    int turned = 0;
+    for (const Vec3& v : n) turned += v.dot(z) * (n[patch.nv() / 2].dot(z) > 0 ? 1 : -1) < 0;
+    ASSERT_GT(turned, 20);  // the fold is there
+  }
+  HeightOptions o;
+  const int bits = 16;
+  const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
+  const auto layout = height_layout(7, o, bits);
+  const auto payload = default_payload(7, bits);
+  const auto marked = embed_heights(*basis, patch, payload, layout, o);
+  const auto r = read_heights(*basis, Mesh{marked, patch.F}, layout, o);
+  EXPECT_EQ(spectral::vote(r, layout, bits).bits, payload);
+  double mx = 0, ss = 0;
+  for (std::size_t v = 0; v < patch.nv(); ++v) {
+    const double d = (marked[v] - patch.V[v]).norm();
+    mx = std::max(mx, d);
+    ss += d * d;
+  }
+  const double rms = std::sqrt(ss / patch.nv());
+  std::printf("folded patch: max motion %.3g, rms %.3g\n", mx, rms);
+  // Measured on this patch (1 unit wide): max 0.0057, rms 0.00088; with the former clamp the payload was not
+  // written (vote wrong) at max 0.019, rms 0.0035.
+  EXPECT_LT(rms, 1.5e-3);
+  EXPECT_LT(mx, 1e-2);
 }
 
 // The cell floor: a power of two in [2, cells], no cell narrower than the floor unless there are only two,
