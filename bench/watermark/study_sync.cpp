@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
     else if (k == "refine") o.features.select.refine_edges = v;
     else if (k == "agree") o.target_agreement = v;
     else if (k == "step") o.mark.step = v;
+    else if (k == "bend") o.transfer_bending = v;
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   const Mesh in = load_mesh(argv[1]).mesh;
@@ -240,7 +241,7 @@ int main(int argc, char** argv) {
       for (std::size_t v = 0; v < marked[k].size(); ++v) lat += (marked[k][v] - s0.patches[k].mesh.V[v]).squaredNorm(), ++nl;
     }
     Mesh cm = m0;
-    cm.V = watermark::transfer(m0, s0, marked, o.level, o.transfer);
+    cm.V = watermark::transfer(m0, s0, marked, o.level, o.transfer, o.transfer_bending);
     watermark::Synchronized su = s0;
     remesh::RemeshOptions ro;
     ro.level = o.level;

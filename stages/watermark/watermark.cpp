@@ -1,7 +1,6 @@
 #include "watermark/watermark.hpp"
 
 #include "mesh/fairing.hpp"
-
 #include "mesh/random.hpp"
 #include "metrics/metrics.hpp"
 
