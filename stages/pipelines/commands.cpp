@@ -232,7 +232,9 @@ void print_detection(const watermark::Detection& d, const std::vector<std::uint8
   std::size_t exact = 0;
   for (const auto& pr : d.patches) exact += pr.ber == 0.0;
   std::cout << "seeds=" << d.seeds << " patches=" << d.patches.size() << " exact_patches=" << exact
-            << " agreement=" << engine::format_number(d.agreement) << " detected=" << (d.detected ? 1 : 0) << "\n";
+            << " agreement=" << engine::format_number(d.agreement) << " detected=" << (d.detected ? 1 : 0);
+  if (d.hypotheses > 1) std::cout << " seed_set=" << d.hypothesis << "/" << d.hypotheses;
+  std::cout << "\n";
   std::cout << "decoded=" << spectral::hex_from_bits(d.bits) << " expected=" << spectral::hex_from_bits(payload) << "\n";
 }
 

@@ -61,6 +61,9 @@ engine::PipelineDecl watermark_pipeline() {
   for (auto& s : watermark_params()) p.parameters.push_back(std::move(s));
   p.parameters.push_back(ber_threshold_param());
   const std::vector<std::string> scheme_params = {"watermark.", "partition."};
+  // The detector re-runs the selection for its alternative seed sets (watermark.hypotheses).
+  std::vector<std::string> detect_params = scheme_params;
+  detect_params.push_back("umbilics.");
   std::vector<std::string> embed_params = {"curvature.", "filter.", "umbilics."};
   embed_params.insert(embed_params.end(), scheme_params.begin(), scheme_params.end());
   p.nodes = {load_node()};
@@ -98,18 +101,24 @@ engine::PipelineDecl watermark_pipeline() {
   p.nodes.push_back({.name = "detect",
                      .inputs = {"embed", "attack", "att_prep", "att_select"},
                      .scope = engine::kNone,
-                     .params = scheme_params,
+                     .params = detect_params,
                      .run = engine::typed([](const NodeContext& c, const NodeInputs& in) {
                        const auto& e = in.get<Embedded>("embed");
                        const auto& pm = in.get<PreparedMesh>("att_prep");
                        const auto& sel = in.get<SelectedUmbilics>("att_select");
-                       return watermark::detect_with_seeds(in.get<attacks::AttackResult>("attack").mesh,
-                                                           in_input_order(pm, sel.selected), e.key, watermark_options(c.params),
+                       const auto o = watermark_options(c.params);
+                       std::vector<std::vector<umbilics::Umbilic>> sets;
+                       if (o.hypotheses > 0)  // the scales are in the prepared (canonical) order, as the selection
+                         sets = umbilics::select_hypotheses(*pm.mesh, sel.scales, select_options(c.params), o.hypotheses);
+                       else
+                         sets.push_back(sel.selected);
+                       for (auto& s : sets) s = in_input_order(pm, std::move(s));
+                       return watermark::detect_with_seeds(in.get<attacks::AttackResult>("attack").mesh, sets, e.key, o,
                                                            &e.e.payload);
                      }),
                      .cost = 10.0});
   p.result_inputs = {"load", "embed", "attack", "detect"};
-  p.columns = {"ber", "recovered", "detected", "agreement", "patches", "patches_exact", "seeds", "embed_seeds", "embed_patches",
+  p.columns = {"ber", "recovered", "detected", "agreement", "hypotheses", "patches", "patches_exact", "seeds", "embed_seeds", "embed_patches",
                "embed_rounds", "embed_ber", "mrms_diag", "hausdorff_diag", "max_displacement_diag", "vertices_in", "vertices_out"};
   p.row = [](const NodeContext&, const NodeInputs& in) {
     const auto& e = in.get<Embedded>("embed").e;
@@ -122,6 +131,7 @@ engine::PipelineDecl watermark_pipeline() {
         {"recovered", d.recovered ? "1" : "0"},
         {"detected", d.detected ? "1" : "0"},
         {"agreement", format_number(d.agreement)},
+        {"hypotheses", std::to_string(d.hypotheses)},
         {"patches", std::to_string(d.patches.size())},
         {"patches_exact", std::to_string(exact)},
         {"seeds", std::to_string(d.seeds)},

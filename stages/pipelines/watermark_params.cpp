@@ -47,6 +47,8 @@ std::vector<ParamSpec> watermark_params() {
        "mean patch agreement from which a watermark is declared present", 0.0, 1.0, {}},
       {"watermark.soft_votes", Kind::boolean, d.soft_votes,
        "vote across patches with the soft sums (distance of each triplet to its cell border) instead of hard bits", {}, {}, {}},
+      {"watermark.hypotheses", Kind::integer, static_cast<long long>(d.hypotheses),
+       "alternative seed sets the detector also reads (each the selection with one seed out or one near miss in; 0: none)", 0.0, 1000.0, {}},
       {"partition.circle_margin", Kind::number, d.partition.circle_margin,
        "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
       {"partition.cover_radius", Kind::number, d.partition.cover_radius_percent,
@@ -83,6 +85,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.laplacian = p.string("watermark.laplacian") == "normalized" ? spectral::Laplacian::kNormalized : spectral::Laplacian::kCombinatorial;
   o.detect_agreement = p.number("watermark.detect_agreement");
   o.soft_votes = p.boolean("watermark.soft_votes");
+  o.hypotheses = static_cast<int>(p.integer("watermark.hypotheses"));
   o.partition.circle_margin = p.number("partition.circle_margin");
   o.partition.cover_radius_percent = p.number("partition.cover_radius");
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));

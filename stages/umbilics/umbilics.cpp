@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <complex>
+#include <functional>
 #include <memory>
 #include <cmath>
 #include <cstdio>
@@ -678,13 +679,28 @@ bool SelectionScales::votes(double pct) const {
 
 bool SelectionScales::candidate(double pct) const { return pct >= candidate_min && pct <= candidate_max; }
 
-std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o) {
+namespace {
+
+// select_robust in three steps, so that select_hypotheses can vary the middle one: every simplified umbilic
+// scored (§8.2.4), the candidates the keep rule admits in rank order (and those one vote short), then the
+// suppression, then the finishing (track-down, fit, suppression on the final positions).
+struct Ranking {
+  explicit Ranking(const Mesh& m, const SelectOptions& o) : roles(m, o) {}
+  SelectionScales roles;
+  double match = 0, nms = 0;
+  std::vector<Umbilic> all;
+  std::vector<int> cand;       // indices into all: score >= keep at a candidate scale, in rank order
+  std::vector<int> near_miss;  // score == keep − 1 at a candidate scale, in rank order
+};
+
+Ranking rank_candidates(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o) {
   if (!(o.match_percent > 0) || !(o.nms_percent >= 0))
     throw std::invalid_argument("umbilics::select_robust: match_percent must be > 0 and nms_percent >= 0");
-  const SelectionScales roles(m, o);
+  Ranking r(m, o);
+  const SelectionScales& roles = r.roles;
   const double diag = roles.diagonal;  // rotation-invariant, like the curvature scales
-  const double match = std::max(o.match_percent / 100.0 * diag, o.match_edges * roles.mean_edge);
-  const double nms = o.nms_percent / 100.0 * diag;
+  const double match = r.match = std::max(o.match_percent / 100.0 * diag, o.match_edges * roles.mean_edge);
+  r.nms = o.nms_percent / 100.0 * diag;
 
   // Per scale, per type, a grid of positions.
   struct TypeGrid {
@@ -705,7 +721,7 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
     nvote += votes[s];
   }
   // Score (§8.2.4): number of scales (its own included) with an umbilic of the same type within `match`.
-  std::vector<Umbilic> all;
+  std::vector<Umbilic>& all = r.all;
   for (std::size_t s = 0; s < scales.size(); ++s) {
     for (Umbilic u : scales[s].simplified) {
       u.scale = static_cast<int>(s);
@@ -724,29 +740,46 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
   for (const Umbilic& u : all) best = std::max(best, u.score);
   const int keep = std::max(std::min(o.min_score, nvote), best - o.score_slack);
 
-  const double min_percent = roles.candidate_min;
-  std::vector<const Umbilic*> cand;
-  for (const Umbilic& u : all)
-    if (u.score >= keep && roles.candidate(scales[u.scale].radius_percent)) cand.push_back(&u);
-  std::sort(cand.begin(), cand.end(), [&o](const Umbilic* x, const Umbilic* y) {
+  for (int i = 0; i < static_cast<int>(all.size()); ++i) {
+    if (!roles.candidate(scales[all[i].scale].radius_percent)) continue;
+    if (all[i].score >= keep) r.cand.push_back(i);
+    else if (all[i].score == keep - 1) r.near_miss.push_back(i);
+  }
+  const auto ranked_before = [&o, &all](int i, int j) {
+    const Umbilic *x = &all[i], *y = &all[j];
     if (o.rank_by_score && x->score != y->score) return x->score > y->score;
     const double hx = std::abs(x->H), hy = std::abs(y->H);
     if (hx != hy) return hx > hy;
     if (x->score != y->score) return x->score > y->score;
     if (x->scale != y->scale) return x->scale < y->scale;
     return x->triangle < y->triangle;
-  });
+  };
+  std::sort(r.cand.begin(), r.cand.end(), ranked_before);
+  std::sort(r.near_miss.begin(), r.near_miss.end(), ranked_before);
+  return r;
+}
+
+// Non-maximum suppression over `order` (indices into r.all, rank order): a candidate survives unless a survivor
+// lies within the suppression radius. skip(i): candidates left out altogether.
+std::vector<Umbilic> suppress(const Ranking& r, const std::vector<int>& order, int max_selected,
+                              const std::function<bool(int)>& skip = {}) {
   std::vector<Umbilic> out;
-  for (const Umbilic* u : cand) {
-    bool suppressed = false;
-    for (const Umbilic& s : out)
-      if ((s.position - u->position).squaredNorm() < nms * nms) {
-        suppressed = true;
-        break;
-      }
-    if (!suppressed) out.push_back(*u);
-    if (o.max_selected > 0 && static_cast<int>(out.size()) >= o.max_selected) break;
+  for (int i : order) {
+    if (skip && skip(i)) continue;
+    const Umbilic& u = r.all[i];
+    if (std::any_of(out.begin(), out.end(), [&](const Umbilic& s) { return (s.position - u.position).squaredNorm() < r.nms * r.nms; }))
+      continue;
+    out.push_back(u);
+    if (max_selected > 0 && static_cast<int>(out.size()) >= max_selected) break;
   }
+  return out;
+}
+
+std::vector<Umbilic> finish_selection(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o, const Ranking& r,
+                                      std::vector<Umbilic> out) {
+  const SelectionScales& roles = r.roles;
+  const double diag = roles.diagonal, match = r.match, nms = r.nms;
+  const double min_percent = roles.candidate_min;
   // Position from the finest candidate scale that still shows the point: the NMS winner may come from a large
   // ball, which drags the zero (∝ r²) farther than the final fit can reach on fine meshes (1.7 % of the
   // diagonal at 40k vertices). Step down one scale at a time to the nearest umbilic of the same type within
@@ -829,6 +862,51 @@ std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilic
                        [&](const Umbilic& x) { return (x.position - u.position).squaredNorm() < nms * nms; }))
         kept.push_back(u);
     out = std::move(kept);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o) {
+  const Ranking r = rank_candidates(m, scales, o);
+  return finish_selection(m, scales, o, r, suppress(r, r.cand, o.max_selected));
+}
+
+std::vector<std::vector<Umbilic>> select_hypotheses(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o,
+                                                    int alternatives) {
+  const Ranking r = rank_candidates(m, scales, o);
+  const std::vector<Umbilic> base = suppress(r, r.cand, o.max_selected);
+  std::vector<std::vector<Umbilic>> raw{base};
+  // The same umbilic shows at several scales (that is its score): excluding a winner means excluding every
+  // candidate of its type within the matching distance, so that a genuinely other umbilic can win instead.
+  const auto same_point = [&r](const Umbilic& w, int i) {
+    return r.all[i].wedge == w.wedge && (r.all[i].position - w.position).squaredNorm() <= r.match * r.match;
+  };
+  // One selected point out: the runner-up of its neighbourhood wins, or nobody (an attack made it win).
+  for (const Umbilic& w : base) raw.push_back(suppress(r, r.cand, o.max_selected, [&](int i) { return same_point(w, i); }));
+  // One near miss in: a point one vote short of the keep rule, outside every selected point's neighbourhood
+  // (an attack took that vote), the near misses suppressed among themselves in rank order.
+  std::vector<Umbilic> misses;
+  for (int i : r.near_miss) {
+    const Umbilic& u = r.all[i];
+    const auto near = [&](const Umbilic& s) { return (s.position - u.position).squaredNorm() < r.nms * r.nms; };
+    if (std::none_of(base.begin(), base.end(), near) && std::none_of(misses.begin(), misses.end(), near)) misses.push_back(u);
+  }
+  for (const Umbilic& u : misses) {
+    raw.push_back(base);
+    raw.back().push_back(u);
+  }
+  std::vector<std::vector<Umbilic>> out;
+  for (auto& h : raw) {
+    if (static_cast<int>(out.size()) > std::max(alternatives, 0)) break;
+    std::vector<Umbilic> f = finish_selection(m, scales, o, r, std::move(h));
+    const auto same_set = [&f](const std::vector<Umbilic>& g) {
+      return g.size() == f.size() && std::equal(g.begin(), g.end(), f.begin(), [](const Umbilic& x, const Umbilic& y) {
+               return x.position == y.position && x.wedge == y.wedge;
+             });
+    };
+    if (out.empty() || std::none_of(out.begin(), out.end(), same_set)) out.push_back(std::move(f));
   }
   return out;
 }

@@ -198,6 +198,17 @@ struct SelectionScales {
 // each carries its scale and score.
 std::vector<Umbilic> select_robust(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o);
 
+// Alternative selections, for a detector that re-synchronises on points (the watermark, §8.4): the selection
+// itself first (bit for bit select_robust), then at most `alternatives` others, each the selection with one
+// discrete decision undone — one selected point excluded, with every candidate of its type within the
+// matching distance (the same umbilic at other scales), so that its neighbourhood's runner-up wins or nobody
+// does; then one near miss added (score one short of the keep rule, outside every selected point's
+// suppression radius). An attack that lifts a candidate over the keep threshold or over the winner of its
+// neighbourhood, or drops a selected one below, changes exactly one such decision (README, "hypotheses").
+// Duplicate sets are dropped. Deterministic: a function of the scales only.
+std::vector<std::vector<Umbilic>> select_hypotheses(const Mesh& m, const std::vector<ScaleUmbilics>& scales, const SelectOptions& o,
+                                                    int alternatives);
+
 struct UmbilicsOptions {
   curvature::CurvatureOptions curvature;  // the 15 scales of §8.2.4
   curvature::FilterOptions filter;        // eq. 8.16, applied at every scale (steps = 0: none)

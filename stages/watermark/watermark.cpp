@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 namespace umbi::watermark {
@@ -76,26 +77,38 @@ namespace {
 // The seeds on the synchronisation surface `geo` (sync_surface of the mesh), in its own canonical order, as the
 // pipeline's umbilic nodes run (prepare_mesh): the embedder's check, detect() and the pipeline's detector then
 // find bit-identical seeds.
-std::vector<umbilics::Umbilic> seeds_on(const Mesh& geo, const WatermarkOptions& o) {
+// With o.hypotheses > 0 also the alternative seed sets (umbilics::select_hypotheses), the selection first.
+std::vector<std::vector<umbilics::Umbilic>> seed_sets_on(const Mesh& geo, const WatermarkOptions& o) {
   const CanonicalMesh c = canonical_order(geo);
   umbilics::UmbilicsOptions f = o.features;
   f.selection_only = true;  // the seeds are the selection; scales that cannot change it are not estimated
-  return umbilics::from_canonical(c, umbilics::detect_robust_umbilics(c.mesh, f).selected);
+  umbilics::UmbilicsResult r = umbilics::detect_robust_umbilics(c.mesh, f);
+  std::vector<std::vector<umbilics::Umbilic>> sets;
+  if (o.hypotheses > 0)
+    sets = umbilics::select_hypotheses(c.mesh, r.scales, f.select, o.hypotheses);
+  else
+    sets.push_back(std::move(r.selected));
+  for (auto& s : sets) s = umbilics::from_canonical(c, std::move(s));
+  return sets;
 }
 
 // synchronize() on an already computed synchronisation surface `geo` of m.
-Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, std::vector<umbilics::Umbilic> seeds,
+Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, const std::vector<std::vector<umbilics::Umbilic>>& sets,
                             const WatermarkOptions& o);
 
 // The blind detector's synchronisation of m from scratch: seeds and partition on one smoothed copy.
 Synchronized blind_synchronize(const Mesh& m, const Topology& t, const WatermarkOptions& o) {
   const Mesh geo = sync_surface(m, o);
-  return synchronize_on(m, t, geo, seeds_on(geo, o), o);
+  return synchronize_on(m, t, geo, seed_sets_on(geo, o), o);
 }
 
 }  // namespace
 
-std::vector<umbilics::Umbilic> sync_seeds(const Mesh& m, const WatermarkOptions& o) { return seeds_on(sync_surface(m, o), o); }
+std::vector<umbilics::Umbilic> sync_seeds(const Mesh& m, const WatermarkOptions& o) {
+  WatermarkOptions one = o;
+  one.hypotheses = 0;
+  return std::move(seed_sets_on(sync_surface(m, one), one).front());
+}
 
 std::uint64_t key_from_string(const std::string& key) { return hash_string(key); }
 
@@ -107,26 +120,47 @@ std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
 }
 
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds, const WatermarkOptions& o) {
-  return synchronize_on(m, t, sync_surface(m, o), std::move(seeds), o);
+  return synchronize_on(m, t, sync_surface(m, o), {std::move(seeds)}, o);
+}
+
+Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std::vector<umbilics::Umbilic>>& seed_sets,
+                         const WatermarkOptions& o) {
+  if (seed_sets.empty()) throw std::invalid_argument("watermark::synchronize: no seed set");
+  return synchronize_on(m, t, sync_surface(m, o), seed_sets, o);
 }
 
 namespace {
 
-Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, std::vector<umbilics::Umbilic> seeds,
-                            const WatermarkOptions& o) {
-  Synchronized s;
-  s.seeds = std::move(seeds);
-  std::vector<geodesic::SurfacePoint> points;
-  for (const auto& u : s.seeds) points.push_back({u.triangle, u.barycentric});
-  // Without any umbilic the partition has no seed to start from; the farthest-point rule of §8.3.2 then adds
-  // virtual seeds from one deterministic start (the lexicographically smallest vertex: index-free).
-  if (points.empty()) {
-    int v0 = 0;
-    for (int v = 1; v < static_cast<int>(geo.nv()); ++v)
-      if (partition::position_less(geo.V[v], geo.V[v0])) v0 = v;
-    points.push_back(geodesic::vertex_point(geo, t, v0));
+// What makes a circle-map patch's lattice (triangle_maps = false): its three seeds (surface points, in sorted
+// order), its centroid face and its radius. Two seed sets that agree on these build the same lattice.
+using PatchKey = std::vector<double>;
+PatchKey patch_key(const partition::Partition& p, const partition::Patch& P) {
+  std::array<std::array<double, 4>, 3> s;
+  for (int k = 0; k < 3; ++k) {
+    const geodesic::SurfacePoint& q = p.seeds[P.seeds[k]];
+    s[k] = {static_cast<double>(q.face), q.barycentric[0], q.barycentric[1], q.barycentric[2]};
   }
-  s.partition = partition::partition(geo, t, points, o.partition);
+  std::sort(s.begin(), s.end());
+  PatchKey key{static_cast<double>(P.centroid_face), P.radius};
+  for (const auto& x : s) key.insert(key.end(), x.begin(), x.end());
+  return key;
+}
+
+Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, const std::vector<std::vector<umbilics::Umbilic>>& sets,
+                            const WatermarkOptions& o) {
+  const auto points_of = [&](const std::vector<umbilics::Umbilic>& seeds) {
+    std::vector<geodesic::SurfacePoint> points;
+    for (const auto& u : seeds) points.push_back({u.triangle, u.barycentric});
+    // Without any umbilic the partition has no seed to start from; the farthest-point rule of §8.3.2 then adds
+    // virtual seeds from one deterministic start (the lexicographically smallest vertex: index-free).
+    if (points.empty()) {
+      int v0 = 0;
+      for (int v = 1; v < static_cast<int>(geo.nv()); ++v)
+        if (partition::position_less(geo.V[v], geo.V[v0])) v0 = v;
+      points.push_back(geodesic::vertex_point(geo, t, v0));
+    }
+    return points;
+  };
   // The lattice must be the exact image of the regular uv lattice (transfer() inverts that map), so the
   // watertight stitching of shared sides and corners is off; the Hausdorff report is not needed.
   remesh::RemeshOptions ro;
@@ -134,7 +168,41 @@ Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, s
   ro.merge_shared_edges = false;
   ro.merge_corners = false;
   ro.hausdorff = false;
+  // The alternative sets differ from the first by one seed: most circle patches are bit-identical and reused.
+  partition::PartitionCache cache;
+  Synchronized s;
+  s.seeds = sets.front();
+  s.partition = partition::partition(geo, t, points_of(s.seeds), o.partition, cache);
   s.patches = remesh::remesh(m, s.partition, ro);
+  if (sets.size() == 1) return s;
+  std::map<PatchKey, int> pooled;
+  s.hypothesis_patches.emplace_back();
+  for (std::size_t k = 0; k < s.partition.patches.size(); ++k) {
+    const int id = pooled.emplace(patch_key(s.partition, s.partition.patches[k]), static_cast<int>(k)).first->second;
+    s.hypothesis_patches.back().push_back(id);
+  }
+  // An alternative set changes one seed; it keeps the first set's virtual seeds and adds none of its own, so
+  // that its partition differs from the first one only around that seed (the coverage rounds would otherwise
+  // carry the change over the whole mesh, and most circle patches would be new).
+  const std::vector<geodesic::SurfacePoint> virtual_seeds(s.partition.seeds.end() - s.partition.virtual_seeds, s.partition.seeds.end());
+  partition::PartitionOptions alternative = o.partition;
+  alternative.max_virtual_rounds = 0;
+  alternative.cover_radius_percent = 0;
+  for (std::size_t h = 1; h < sets.size(); ++h) {
+    std::vector<geodesic::SurfacePoint> points = points_of(sets[h]);
+    points.insert(points.end(), virtual_seeds.begin(), virtual_seeds.end());
+    partition::Partition p = partition::partition(geo, t, points, alternative, cache);
+    partition::Partition fresh;  // this set's patches no earlier set built
+    fresh.seeds = p.seeds;
+    auto& mine = s.hypothesis_patches.emplace_back();
+    for (auto& P : p.patches) {
+      const int next = static_cast<int>(s.patches.size() + s.alternative_patches.size() + fresh.patches.size());
+      const auto [it, added] = pooled.emplace(patch_key(p, P), next);
+      mine.push_back(it->second);
+      if (added) fresh.patches.push_back(std::move(P));
+    }
+    for (auto& r : remesh::remesh(m, fresh, ro)) s.alternative_patches.push_back(std::move(r));
+  }
   return s;
 }
 
@@ -168,24 +236,58 @@ Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, 
   const auto layout = height_layout(key, o.mark, o.payload_bits);
   Detection d;
   d.seeds = static_cast<int>(s.seeds.size());
-  d.patches.resize(s.patches.size());
-  std::vector<spectral::PatchVote> votes(s.patches.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+  // Every patch of every seed set, once: the first set's, then those the alternative sets add.
+  const std::size_t n0 = s.patches.size(), n = n0 + s.alternative_patches.size();
+  const auto lattice_of = [&](std::size_t k) -> const remesh::RemeshedPatch& {
+    return k < n0 ? s.patches[k] : s.alternative_patches[k - n0];
+  };
+  d.patches.resize(n);
+  std::vector<spectral::PatchVote> votes(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      d.patches[k].seeds = s.patches[k].seeds;
-      const Mesh& lattice = s.patches[k].mesh;
+      d.patches[k].seeds = lattice_of(k).seeds;
+      const Mesh& lattice = lattice_of(k).mesh;
       d.patches[k].rotation = canonical_rotation(*basis, lattice, o.mark.first);
       votes[k] = spectral::vote(read_heights(*basis, lattice, layout, o.mark), layout, o.payload_bits);
       d.patches[k].bits = votes[k].bits;
     }
   });
-  d.bits = weighted_majority(votes, o.payload_bits, &d.votes, o.soft_votes);
-  for (auto& pr : d.patches) {
-    pr.agreement = 1 - 2 * spectral::bit_error_rate(pr.bits, d.bits);
-    d.agreement += pr.agreement;
-    if (expected) pr.ber = spectral::bit_error_rate(pr.bits, *expected);
+  // Each seed set decodes its own patches (weighted_majority); the set whose patches agree best with their
+  // decoding is the reading (the first on ties). Pooling every set's patches into one vote was measured worse:
+  // the wrong sets' patches (noise) outnumber the right ones and the plain first round of the vote drowns.
+  std::vector<std::vector<int>> sets = s.hypothesis_patches;
+  if (sets.empty()) {
+    sets.emplace_back(n);
+    for (std::size_t k = 0; k < n; ++k) sets[0][k] = static_cast<int>(k);
   }
-  if (!d.patches.empty()) d.agreement /= static_cast<double>(d.patches.size());
+  d.hypotheses = static_cast<int>(sets.size());
+  std::vector<int> chosen;
+  d.agreement = -2;
+  for (std::size_t h = 0; h < sets.size(); ++h) {
+    std::vector<spectral::PatchVote> mine;
+    for (int k : sets[h]) mine.push_back(votes[k]);
+    std::vector<double> tally;
+    const auto bits = weighted_majority(mine, o.payload_bits, &tally, o.soft_votes);
+    double a = 0;
+    for (const auto& v : mine) a += 1 - 2 * spectral::bit_error_rate(v.bits, bits);
+    a = mine.empty() ? 0.0 : a / static_cast<double>(mine.size());
+    if (a > d.agreement) {
+      d.agreement = a;
+      d.bits = bits;
+      d.votes = std::move(tally);
+      d.hypothesis = static_cast<int>(h);
+      chosen = sets[h];
+    }
+  }
+  std::vector<PatchResult> read;
+  for (int k : chosen) {
+    PatchResult pr = std::move(d.patches[k]);
+    pr.hypothesis = d.hypothesis;
+    pr.agreement = 1 - 2 * spectral::bit_error_rate(pr.bits, d.bits);
+    if (expected) pr.ber = spectral::bit_error_rate(pr.bits, *expected);
+    read.push_back(std::move(pr));
+  }
+  d.patches = std::move(read);
   d.detected = !d.patches.empty() && d.agreement >= o.detect_agreement;
   if (expected) {
     d.ber = spectral::bit_error_rate(d.bits, *expected);
@@ -199,6 +301,16 @@ Detection detect_with_seeds(const Mesh& m, const std::vector<umbilics::Umbilic>&
   const CanonicalMesh c = canonical_order(m);
   const Topology t = Topology::build(c.mesh);
   return read_payload(c.mesh, synchronize(c.mesh, t, seeds_to_canonical(c, seeds), o), key, o, expected);
+}
+
+Detection detect_with_seeds(const Mesh& m, const std::vector<std::vector<umbilics::Umbilic>>& seed_sets, std::uint64_t key,
+                            const WatermarkOptions& o, const std::vector<std::uint8_t>* expected) {
+  if (seed_sets.empty()) throw std::invalid_argument("watermark::detect_with_seeds: no seed set");
+  const CanonicalMesh c = canonical_order(m);
+  const Topology t = Topology::build(c.mesh);
+  std::vector<std::vector<umbilics::Umbilic>> sets;
+  for (const auto& seeds : seed_sets) sets.push_back(seeds_to_canonical(c, seeds));
+  return read_payload(c.mesh, synchronize(c.mesh, t, sets, o), key, o, expected);
 }
 
 Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o, const std::vector<std::uint8_t>* expected) {

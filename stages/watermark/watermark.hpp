@@ -142,15 +142,33 @@ struct WatermarkOptions {
   double detect_agreement = 0.75;
   // The vote across patches on the soft sums rather than on each patch's hard bits (weighted_majority).
   bool soft_votes = false;
+  // Re-synchronisation by hypotheses: besides its selection of seeds, the detector tries up to this many
+  // alternative ones (umbilics::select_hypotheses: each with one discrete decision of the selection undone —
+  // one selected seed out, or one near miss in, the selection's virtual seeds kept) and reads the set whose
+  // patches agree best with their own decoding. Patches several sets share (same three seeds, same circle)
+  // are remeshed and read once. 0: the selection only. Off: over keys k1–k3 (Bunny, Horse, Head; noise,
+  // smoothing, decimation, cropping) 40 alternatives recovered 14 of 36 attacked cells against the selection's
+  // 17, at 2–3× the detection time — with patch agreements of 0.15–0.35 after an attack, the best of ~30 sets
+  // is as often a wrong one (README, "A detector that tries several seed sets").
+  int hypotheses = 0;
 };
 
-// The detector's view of a mesh: seeds, partition and the remeshed curved triangles.
+// The detector's view of a mesh: seeds, partition and the remeshed curved triangles (of the first seed set,
+// the one the embedder marks), and the patches the alternative seed sets add (WatermarkOptions::hypotheses).
 struct Synchronized {
   std::vector<umbilics::Umbilic> seeds;
   partition::Partition partition;
   std::vector<remesh::RemeshedPatch> patches;
+  // Patches of the alternative seed sets that are not already among `patches` or an earlier set's.
+  std::vector<remesh::RemeshedPatch> alternative_patches;
+  // Per seed set (the first one included), its patches as indices into patches followed by
+  // alternative_patches; empty when there is one set only.
+  std::vector<std::vector<int>> hypothesis_patches;
 };
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds,
+                         const WatermarkOptions& o);
+// The same with alternative seed sets: seed_sets[0] is partitioned as above, the others add their new patches.
+Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std::vector<umbilics::Umbilic>>& seed_sets,
                          const WatermarkOptions& o);
 // The surface the detector synchronises on: m faired (sync_fairing) or Taubin-smoothed (sync_smoothing), or m.
 Mesh sync_surface(const Mesh& m, const WatermarkOptions& o);
@@ -159,7 +177,8 @@ Mesh sync_surface(const Mesh& m, const WatermarkOptions& o);
 std::vector<umbilics::Umbilic> sync_seeds(const Mesh& m, const WatermarkOptions& o);
 
 struct PatchResult {
-  std::array<int, 3> seeds{};  // corner seeds (indices into Synchronized::seeds)
+  std::array<int, 3> seeds{};  // corner seeds (indices into the seeds of its set; the first set's: Synchronized::seeds)
+  int hypothesis = 0;          // the seed set it was read in (0: the selection)
   int rotation = 0;            // lattice rotation read (0..2, canonical_rotation)
   double agreement = 0;        // 1 − 2·(fraction of its bits differing from the decoded payload)
   std::vector<std::uint8_t> bits;
@@ -169,9 +188,11 @@ struct PatchResult {
 struct Detection {
   std::vector<std::uint8_t> bits;  // decoded payload (weighted majority over patches)
   std::vector<double> votes;       // per payload bit, weighted patch votes for 1 minus those for 0 (> 0 ⇒ 1)
-  std::vector<PatchResult> patches;
+  std::vector<PatchResult> patches; // the patches of the seed set read
   int seeds = 0;
   double agreement = 0;            // mean patch agreement with the decoded payload
+  int hypotheses = 1;              // seed sets tried (WatermarkOptions::hypotheses)
+  int hypothesis = 0;              // the one read: its patches agree best with their decoding (0: the selection)
   bool detected = false;           // agreement ≥ detect_agreement
   double ber = -1;                 // against the expected payload (−1: none given)
   bool recovered = false;          // ber == 0
@@ -197,6 +218,9 @@ Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o,
 // The same with the umbilics already detected (e.g. by the task graph's scale nodes); `seeds` refer to m's
 // own vertex/face order, as detect_robust_umbilics(m) would give them.
 Detection detect_with_seeds(const Mesh& m, const std::vector<umbilics::Umbilic>& seeds, std::uint64_t key,
+                            const WatermarkOptions& o, const std::vector<std::uint8_t>* expected = nullptr);
+// ... or with the seed sets of umbilics::select_hypotheses (the first one the selection), in m's order.
+Detection detect_with_seeds(const Mesh& m, const std::vector<std::vector<umbilics::Umbilic>>& seed_sets, std::uint64_t key,
                             const WatermarkOptions& o, const std::vector<std::uint8_t>* expected = nullptr);
 
 struct Embedding {

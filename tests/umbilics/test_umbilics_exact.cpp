@@ -388,6 +388,52 @@ TEST(Selection, VotingScalesRankAndCap) {
   EXPECT_EQ(sel[0].position, Vec3(1.3, 0, 0));
 }
 
+// The detector's alternative seed sets: the selection itself first, then each selected point excluded (with
+// its copies at the other scales: its neighbourhood's runner-up wins, or nobody), then each near miss (one
+// vote short, away from every selected point) added; the cap counts alternatives.
+TEST(Selection, HypothesesUndoOneDecisionEach) {
+  const Mesh m = selection_box();
+  std::vector<ScaleUmbilics> scales(15);
+  for (int s = 0; s < 15; ++s) {
+    scales[s].radius_percent = s;
+    scales[s].simplified.push_back(umb(Vec3(1, 0, 0), true, 2.0));                     // A: score 15
+    if (s >= 1) scales[s].simplified.push_back(umb(Vec3(1.3, 0, 0), true, 1.0));       // B: 14, A's runner-up
+    scales[s].simplified.push_back(umb(Vec3(8, 0, 0), false, 0.5));                    // C: 15, alone
+    if (s >= 3) scales[s].simplified.push_back(umb(Vec3(5, 5, 0), true, 0.7));         // D: 12, a near miss
+    if (s >= 3) scales[s].simplified.push_back(umb(Vec3(1, 0.35, 0), false, 3.0));     // E: 12, next to A
+  }
+  SelectOptions o;
+  o.match_percent = 1.0;  // 0.1 units
+  o.match_edges = 0;
+  o.nms_percent = 5.0;    // 0.5 units
+  o.refine_edges = 0;
+  o.candidate_min_edges = o.candidate_min_percent = 0;
+  o.candidate_max_percent = 100;
+  o.vote_min_edges = o.vote_min_percent = 0;
+  o.min_score = 3;
+  o.score_slack = 2;  // keep scores >= 13: A, B, C; D and E one short
+  const auto positions = [](const std::vector<Umbilic>& u) {
+    std::vector<Vec3> p;
+    for (const auto& x : u) p.push_back(x.position);
+    return p;
+  };
+  const auto sets = select_hypotheses(m, scales, o, 10);
+  ASSERT_EQ(sets.size(), 4u);
+  const auto base = select_robust(m, scales, o);
+  ASSERT_EQ(sets[0].size(), base.size());
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    EXPECT_EQ(sets[0][i].position, base[i].position);
+    EXPECT_EQ(sets[0][i].score, base[i].score);
+  }
+  EXPECT_EQ(positions(sets[0]), (std::vector<Vec3>{Vec3(1, 0, 0), Vec3(8, 0, 0)}));
+  EXPECT_EQ(positions(sets[1]), (std::vector<Vec3>{Vec3(8, 0, 0), Vec3(1.3, 0, 0)}));  // A out: B wins (rank order)
+  EXPECT_EQ(positions(sets[2]), (std::vector<Vec3>{Vec3(1, 0, 0)}));                   // C out: nobody
+  EXPECT_EQ(positions(sets[3]), (std::vector<Vec3>{Vec3(1, 0, 0), Vec3(8, 0, 0), Vec3(5, 5, 0)}));  // D in, not E
+  EXPECT_EQ(sets[3][2].score, 12);
+  EXPECT_EQ(select_hypotheses(m, scales, o, 1).size(), 2u);
+  EXPECT_EQ(select_hypotheses(m, scales, o, 0).size(), 1u);
+}
+
 TEST(Repeatability, MapsThroughTransformAndRequiresSameType) {
   std::vector<Umbilic> a(3);
   a[0].position = Vec3(0, 0, 0);

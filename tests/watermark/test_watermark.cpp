@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <regex>
+#include <set>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -231,6 +232,44 @@ TEST_F(BlindRoundTrip, ReorderedInputGivesTheReorderedEmbedding) {
   ASSERT_EQ(r.vertex_map.size(), original_->nv());
   for (std::size_t v = 0; v < original_->nv(); ++v) ASSERT_EQ(e.mesh.V[r.vertex_map[v]], marked_->mesh.V[v]) << v;
   EXPECT_EQ(e.check.bits, marked_->check.bits);
+}
+
+// Alternative seed sets (WatermarkOptions::hypotheses): the selection is one of them, so the set read agrees
+// at least as well as the selection alone; an alternative shares most patches with the selection (it keeps the
+// virtual seeds and changes one seed), and the reading does not depend on the vertex order.
+TEST_F(BlindRoundTrip, AlternativeSeedSetsAgreeAtLeastAsWellAndShareMostPatches) {
+  watermark::WatermarkOptions o = *options_;
+  o.hypotheses = 6;
+  const auto d0 = watermark::detect(marked_->mesh, key_, *options_, payload_);
+  const auto d = watermark::detect(marked_->mesh, key_, o, payload_);
+  EXPECT_GT(d.hypotheses, 1);
+  EXPECT_LE(d.hypotheses, 7);
+  EXPECT_GE(d.agreement, d0.agreement);
+  if (d.hypothesis == 0) EXPECT_EQ(d.bits, d0.bits);
+  for (const auto& pr : d.patches) EXPECT_EQ(pr.hypothesis, d.hypothesis);
+
+  const CanonicalMesh c = canonical_order(marked_->mesh);
+  const Topology t = Topology::build(c.mesh);
+  const auto seeds = watermark::sync_seeds(c.mesh, o);
+  ASSERT_GT(seeds.size(), 2u);
+  auto fewer = seeds;
+  fewer.pop_back();
+  const auto s = watermark::synchronize(c.mesh, t, {seeds, seeds, fewer}, o);
+  ASSERT_EQ(s.hypothesis_patches.size(), 3u);
+  EXPECT_EQ(s.hypothesis_patches[1], s.hypothesis_patches[0]);  // the same set builds the same patches
+  const std::set<int> first(s.hypothesis_patches[0].begin(), s.hypothesis_patches[0].end());
+  int shared = 0;
+  for (int k : s.hypothesis_patches[2]) shared += first.count(k) > 0;
+  EXPECT_GT(shared, static_cast<int>(s.hypothesis_patches[2].size()) / 2) << "one seed out rebuilds most of the partition";
+  EXPECT_LT(shared, static_cast<int>(s.hypothesis_patches[2].size()));
+
+  attacks::AttackOptions a;
+  a.type = "reorder";
+  const auto r = attacks::apply_attack(marked_->mesh, a, 5);
+  const auto dr = watermark::detect(r.mesh, key_, o, payload_);
+  EXPECT_EQ(dr.bits, d.bits);
+  EXPECT_EQ(dr.hypothesis, d.hypothesis);
+  EXPECT_EQ(dr.agreement, d.agreement);
 }
 
 // A rotation, uniform scaling and translation of the marked mesh changes no bit the detector reads.
