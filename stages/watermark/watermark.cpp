@@ -168,13 +168,17 @@ Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, c
   ro.merge_shared_edges = false;
   ro.merge_corners = false;
   ro.hausdorff = false;
-  // The alternative sets differ from the first by one seed: most circle patches are bit-identical and reused.
-  partition::PartitionCache cache;
   Synchronized s;
   s.seeds = sets.front();
+  if (sets.size() == 1) {
+    s.partition = partition::partition(geo, t, points_of(s.seeds), o.partition);
+    s.patches = remesh::remesh(m, s.partition, ro);
+    return s;
+  }
+  // The alternative sets differ from the first by one seed: most circle patches are bit-identical and reused.
+  partition::PartitionCache cache;
   s.partition = partition::partition(geo, t, points_of(s.seeds), o.partition, cache);
   s.patches = remesh::remesh(m, s.partition, ro);
-  if (sets.size() == 1) return s;
   std::map<PatchKey, int> pooled;
   s.hypothesis_patches.emplace_back();
   for (std::size_t k = 0; k < s.partition.patches.size(); ++k) {
