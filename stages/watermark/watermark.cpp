@@ -131,7 +131,7 @@ Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std
 
 namespace {
 
-// What makes a circle-map patch's lattice (triangle_maps = false): its three seeds (surface points, in sorted
+// What makes a circle-map patch's lattice (PartitionOptions::triangle_maps = false): its three seeds (surface points, in sorted
 // order), its centroid face and its radius. Two seed sets that agree on these build the same lattice.
 using PatchKey = std::vector<double>;
 PatchKey patch_key(const partition::Partition& p, const partition::Patch& P) {
@@ -201,7 +201,10 @@ Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, c
     auto& mine = s.hypothesis_patches.emplace_back();
     for (auto& P : p.patches) {
       const int next = static_cast<int>(s.patches.size() + s.alternative_patches.size() + fresh.patches.size());
-      const auto [it, added] = pooled.emplace(patch_key(p, P), next);
+      PatchKey key = patch_key(p, P);
+      // A triangle map's lattice depends on the neighbouring patches too: then no patch is shared.
+      if (o.partition.triangle_maps) key.push_back(static_cast<double>(h));
+      const auto [it, added] = pooled.emplace(std::move(key), next);
       mine.push_back(it->second);
       if (added) fresh.patches.push_back(std::move(P));
     }
