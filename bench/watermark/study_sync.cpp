@@ -11,6 +11,7 @@
 #include "attacks/attacks.hpp"
 #include "mesh/io.hpp"
 #include "metrics/bvh.hpp"
+#include "metrics/metrics.hpp"
 #include "watermark/watermark.hpp"
 
 #include <algorithm>
@@ -132,6 +133,7 @@ int main(int argc, char** argv) {
     else if (k == "candedges") o.features.select.candidate_min_edges = v;
     else if (k == "matchedges") o.features.select.match_edges = v;
     else if (k == "edge") o.mark.edge_guard = v;
+    else if (k == "xfer") o.transfer_iterations = static_cast<int>(v);
     else if (k == "ls") o.transfer = v != 0 ? watermark::Transfer::kLeastSquares : watermark::Transfer::kInterpolate;
     else if (k == "refine") o.features.select.refine_edges = v;
     else if (k == "agree") o.target_agreement = v;
@@ -240,20 +242,34 @@ int main(int argc, char** argv) {
       for (std::size_t j = 0; j < r.bits.size(); ++j) wrong += r.bits[j] != payload[layout.bit_of[j]], ++total;
       for (std::size_t v = 0; v < marked[k].size(); ++v) lat += (marked[k][v] - s0.patches[k].mesh.V[v]).squaredNorm(), ++nl;
     }
+    std::printf("one round: wrong triplets on the own lattices %d / %d (lattice rms %.4f %%)\n", wrong, total,
+                100 * std::sqrt(lat / nl) / diag);
+    // The transfer, then (transfer_iterations) re-sampling at the same uv, re-marking and transferring the
+    // correction, as watermark::embed does: wrong triplets and their depth in their cells (mean |soft|, 1 =
+    // every median at its cell's centre) after each.
     Mesh cm = m0;
     cm.V = watermark::transfer(m0, s0, marked, o.level, o.transfer, o.transfer_bending);
     watermark::Synchronized su = s0;
     remesh::RemeshOptions ro;
     ro.level = o.level;
     ro.merge_shared_edges = ro.merge_corners = ro.hausdorff = false;
-    su.patches = remesh::remesh(cm, s0.partition, ro);
-    int wrong_uv = 0;
-    for (std::size_t k = 0; k < su.patches.size(); ++k) {
-      const auto r = watermark::read_heights(*bb, su.patches[k].mesh, layout, o.mark);
-      for (std::size_t j = 0; j < r.bits.size(); ++j) wrong_uv += r.bits[j] != payload[layout.bit_of[j]];
+    for (int it = 1;; ++it) {
+      su.patches = remesh::remesh(cm, s0.partition, ro);
+      int wrong_uv = 0;
+      double depth = 0;
+      for (std::size_t k = 0; k < su.patches.size(); ++k) {
+        const auto r = watermark::read_heights(*bb, su.patches[k].mesh, layout, o.mark);
+        for (std::size_t j = 0; j < r.bits.size(); ++j) wrong_uv += r.bits[j] != payload[layout.bit_of[j]], depth += std::abs(r.soft[j]);
+      }
+      const auto d = metrics::surface_distance(m0, cm);
+      std::printf("after transfer %d at the same uv: wrong triplets %d / %d, depth %.3f, MRMS %.4f %%\n", it, wrong_uv, total,
+                  depth / total, d.rms_diag);
+      if (it >= o.transfer_iterations) break;
+      std::vector<std::vector<Vec3>> again(su.patches.size());
+      for (std::size_t k = 0; k < su.patches.size(); ++k)
+        again[k] = watermark::embed_heights(*bb, su.patches[k].mesh, payload, layout, o.mark);
+      cm.V = watermark::transfer(cm, su, again, o.level, o.transfer, o.transfer_bending);
     }
-    std::printf("one round: wrong triplets on the own lattices %d / %d (lattice rms %.4f %%), after transfer at the same uv %d / %d\n",
-                wrong, total, 100 * std::sqrt(lat / nl) / diag, wrong_uv, total);
   }
   // The embedder's seeds on the attacked surface: as they are, or by their closest point where the attack
   // changed the connectivity (their faces and barycentric coordinates then refer to the attacked mesh).

@@ -45,6 +45,8 @@ std::vector<ParamSpec> watermark_params() {
        {}, {}, {"combinatorial", "normalized"}},
       {"watermark.detect_agreement", Kind::number, d.detect_agreement,
        "mean patch agreement from which a watermark is declared present", 0.0, 1.0, {}},
+      {"watermark.transfer_iterations", Kind::integer, static_cast<long long>(d.transfer_iterations),
+       "transfers per embedding round: re-sample at the same uv, re-mark, transfer the correction", 1.0, 100.0, {}},
       {"watermark.soft_votes", Kind::boolean, d.soft_votes,
        "vote across patches with the soft sums (distance of each triplet to its cell border) instead of hard bits", {}, {}, {}},
       {"watermark.hypotheses", Kind::integer, static_cast<long long>(d.hypotheses),
@@ -78,6 +80,8 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.mark.edge_guard = p.number("watermark.edge_guard");
   o.transfer = p.string("watermark.transfer") == "interpolate" ? watermark::Transfer::kInterpolate : watermark::Transfer::kLeastSquares;
   o.transfer_bending = p.number("watermark.transfer_bending");
+  o.transfer_iterations = static_cast<int>(p.integer("watermark.transfer_iterations"));
+  if (o.transfer_iterations < 1) throw std::invalid_argument("watermark.transfer_iterations must be >= 1");
   o.sync_smoothing.iterations = static_cast<int>(p.integer("watermark.sync_smoothing"));
   o.sync_fairing.wavelength_percent = p.number("watermark.sync_fairing");
   o.mark.iterations = static_cast<int>(p.integer("watermark.iterations"));

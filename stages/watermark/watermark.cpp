@@ -131,6 +131,23 @@ Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std
 
 namespace {
 
+// The lattice must be the exact image of the regular uv lattice (transfer() inverts that map), so the
+// watertight stitching of shared sides and corners is off; the Hausdorff report is not needed.
+remesh::RemeshOptions lattice_options(int level) {
+  remesh::RemeshOptions ro;
+  ro.level = level;
+  ro.merge_shared_edges = false;
+  ro.merge_corners = false;
+  ro.hausdorff = false;
+  return ro;
+}
+
+// The lattices of a partition's patches re-sampled on m (the mesh the partition was built for, or the same
+// connectivity with moved points).
+std::vector<remesh::RemeshedPatch> remesh_like(const Mesh& m, const partition::Partition& p, int level) {
+  return remesh::remesh(m, p, lattice_options(level));
+}
+
 // What makes a circle-map patch's lattice (PartitionOptions::triangle_maps = false): its three seeds (surface points, in sorted
 // order), its centroid face and its radius. Two seed sets that agree on these build the same lattice.
 using PatchKey = std::vector<double>;
@@ -161,13 +178,7 @@ Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, c
     }
     return points;
   };
-  // The lattice must be the exact image of the regular uv lattice (transfer() inverts that map), so the
-  // watertight stitching of shared sides and corners is off; the Hausdorff report is not needed.
-  remesh::RemeshOptions ro;
-  ro.level = o.level;
-  ro.merge_shared_edges = false;
-  ro.merge_corners = false;
-  ro.hausdorff = false;
+  const remesh::RemeshOptions ro = lattice_options(o.level);
   Synchronized s;
   s.seeds = sets.front();
   if (sets.size() == 1) {
@@ -500,11 +511,25 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
       break;
     }
     // Embed into the patches the detector finds on the current mesh.
-    std::vector<std::vector<Vec3>> marked(s.patches.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, s.patches[k].mesh, payload, layout, o.mark);
-    });
-    cur = with_canonical_positions(cur, c, transfer(c.mesh, s, marked, o.level, o.transfer, o.transfer_bending));
+    const auto mark_patches = [&](const Synchronized& on) {
+      std::vector<std::vector<Vec3>> marked(on.patches.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, on.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, on.patches[k].mesh, payload, layout, o.mark);
+      });
+      return marked;
+    };
+    Mesh moved = c.mesh;
+    moved.V = transfer(c.mesh, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
+    // The transfer reproduces the marked lattices only approximately (bunny00: 114 of 1248 triplets read wrong
+    // at the embedder's own uv, against 16 on the marked lattices): re-sample the moved mesh at the same uv
+    // (same partition and maps), re-mark what it reads and transfer the correction, along the moved mesh's
+    // normals, until the lattices read back.
+    // (s is re-synchronised below, so its lattices can be replaced by the re-sampled ones.)
+    for (int it = 1; it < o.transfer_iterations; ++it) {
+      s.patches = remesh_like(moved, s.partition, o.level);
+      moved.V = transfer(moved, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
+    }
+    cur = with_canonical_positions(cur, c, moved.V);
     resynchronize();
   }
   e.mesh = std::move(cur);  // the input's vertex order and connectivity

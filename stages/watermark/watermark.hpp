@@ -137,6 +137,10 @@ struct WatermarkOptions {
   // vertices, one vertex moved by 1.1 % of the diagonal for an MRMS of 0.019 %). 10 by default (README,
   // "Transfer"); 0 = the plain ridge-regularised fit.
   double transfer_bending = 10.0;
+  // Transfers per embedding round, ≥ 1: after the first, each re-samples the moved mesh at the same uv (same
+  // partition and maps), re-marks what the lattices then read and transfers that correction, so that the mesh
+  // — not only the lattices — carries the mark at the embedder's own uv.
+  int transfer_iterations = 1;
   // A watermark is declared present when the patches' mean agreement with the decoded payload reaches this
   // (1 = every patch reads the same payload; ≈ 1/√patches on an unmarked mesh).
   double detect_agreement = 0.75;

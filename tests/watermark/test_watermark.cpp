@@ -223,6 +223,54 @@ TEST(BlindRecovery, CoarseMeshReadsAfterTheReembeddingRounds) {
   EXPECT_LT(e.mrms_percent, 0.1);
 }
 
+// WatermarkOptions::transfer_iterations: re-sampling the moved mesh at the embedder's own uv, re-marking and
+// transferring the correction brings the mesh's reading there closer to the marked lattices' — fewer wrong
+// triplets, medians deeper inside their cells — than one transfer (one round each, no re-synchronisation).
+TEST_F(BlindRoundTrip, TransferIterationsBringTheMeshCloserToTheMarkedLattices) {
+  const CanonicalMesh c = canonical_order(*original_);
+  const Topology t = Topology::build(c.mesh);
+  watermark::WatermarkOptions o = *options_;
+  o.rounds = 1;
+  const auto s = watermark::synchronize(c.mesh, t, watermark::sync_seeds(c.mesh, o), o);
+  const auto basis = spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
+  const auto layout = watermark::height_layout(key_, o.mark, o.payload_bits);
+  struct Reading {
+    int wrong = 0;
+    double depth = 0;
+    double mrms = 0;
+  };
+  auto at_own_uv = [&](int iterations) {
+    o.transfer_iterations = iterations;
+    const auto e = watermark::embed(*original_, key_, *payload_, o);
+    Mesh moved = c.mesh;  // the marked mesh in the original's canonical order
+    for (std::size_t v = 0; v < moved.nv(); ++v) moved.V[v] = e.mesh.V[c.vertex_original[v]];
+    remesh::RemeshOptions ro;
+    ro.level = o.level;
+    ro.merge_shared_edges = ro.merge_corners = ro.hausdorff = false;
+    Reading r;
+    int n = 0;
+    for (const auto& p : remesh::remesh(moved, s.partition, ro)) {
+      const auto h = watermark::read_heights(*basis, p.mesh, layout, o.mark);
+      for (std::size_t j = 0; j < h.bits.size(); ++j, ++n) {
+        r.wrong += h.bits[j] != (*payload_)[layout.bit_of[j]];
+        r.depth += std::abs(h.soft[j]);
+      }
+    }
+    r.depth /= std::max(n, 1);
+    r.mrms = e.mrms_percent;
+    std::printf("%d transfer(s): %d of %d triplets wrong at the own uv, depth %.3f, MRMS %.4f %%\n", iterations, r.wrong, n, r.depth,
+                r.mrms);
+    return r;
+  };
+  // bunny-libigl is coarser than its lattices (3485 vertices for ~50 × 561 lattice points), so much of the mark
+  // cannot be represented at all (measured: 631 → 541 of 1696 wrong, depth 0.49 → 0.53; bunny00, finer than its
+  // lattices: 114 → 41 of 1248, depth 0.69 → 0.83, study_sync xfer=3).
+  const Reading one = at_own_uv(1), three = at_own_uv(3);
+  EXPECT_LT(three.wrong, 0.9 * one.wrong);
+  EXPECT_GT(three.depth, one.depth);
+  EXPECT_LT(three.mrms, 0.05);
+}
+
 // Vertex and face order do not matter: embedding a reordered copy gives the reordered embedding, bit for bit.
 TEST_F(BlindRoundTrip, ReorderedInputGivesTheReorderedEmbedding) {
   attacks::AttackOptions a;
