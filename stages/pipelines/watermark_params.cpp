@@ -38,6 +38,8 @@ std::vector<ParamSpec> watermark_params() {
        "Taubin iterations of the copy the seeds and partition are computed on (0: the mesh itself)", 0.0, 10000.0, {}},
       {"watermark.sync_fairing", Kind::number, d.sync_fairing.wavelength_percent,
        "instead of the Taubin copy (when > 0): implicit fairing halving this wavelength, % of the diagonal", 0.0, 100.0, {}},
+      {"watermark.partition_fairing", Kind::number, d.partition_fairing.wavelength_percent,
+       "partition and maps on an implicitly faired copy halving this wavelength, % of the diagonal (0: on the seeds' copy)", 0.0, 100.0, {}},
       {"watermark.iterations", Kind::integer, static_cast<long long>(d.mark.iterations),
        "correction rounds of the normal-only displacement per patch", 1.0, 1000.0, {}},
       {"watermark.rounds", Kind::integer, static_cast<long long>(d.rounds), "embed -> blind detect -> re-embed rounds (stops at the first exact reading)", 1.0, 100.0, {}},
@@ -84,6 +86,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   if (o.transfer_iterations < 1) throw std::invalid_argument("watermark.transfer_iterations must be >= 1");
   o.sync_smoothing.iterations = static_cast<int>(p.integer("watermark.sync_smoothing"));
   o.sync_fairing.wavelength_percent = p.number("watermark.sync_fairing");
+  o.partition_fairing.wavelength_percent = p.number("watermark.partition_fairing");
   o.mark.iterations = static_cast<int>(p.integer("watermark.iterations"));
   o.rounds = static_cast<int>(p.integer("watermark.rounds"));
   o.laplacian = p.string("watermark.laplacian") == "normalized" ? spectral::Laplacian::kNormalized : spectral::Laplacian::kCombinatorial;

@@ -96,10 +96,16 @@ std::vector<std::vector<umbilics::Umbilic>> seed_sets_on(const Mesh& geo, const 
 Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, const std::vector<std::vector<umbilics::Umbilic>>& sets,
                             const WatermarkOptions& o);
 
-// The blind detector's synchronisation of m from scratch: seeds and partition on one smoothed copy.
+// The surface the partition and its maps are built on: the faired copy (partition_fairing), or the seeds' own.
+Mesh partition_surface(const Mesh& m, const Mesh& seed_surface, const WatermarkOptions& o) {
+  return o.partition_fairing.wavelength_percent > 0 ? implicit_fairing(m, o.partition_fairing) : seed_surface;
+}
+
+// The blind detector's synchronisation of m from scratch: seeds (and partition) on one smoothed copy.
 Synchronized blind_synchronize(const Mesh& m, const Topology& t, const WatermarkOptions& o) {
   const Mesh geo = sync_surface(m, o);
-  return synchronize_on(m, t, geo, seed_sets_on(geo, o), o);
+  auto sets = seed_sets_on(geo, o);
+  return synchronize_on(m, t, partition_surface(m, geo, o), sets, o);
 }
 
 }  // namespace
@@ -120,13 +126,14 @@ std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
 }
 
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds, const WatermarkOptions& o) {
-  return synchronize_on(m, t, sync_surface(m, o), {std::move(seeds)}, o);
+  return synchronize(m, t, std::vector<std::vector<umbilics::Umbilic>>{std::move(seeds)}, o);
 }
 
 Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std::vector<umbilics::Umbilic>>& seed_sets,
                          const WatermarkOptions& o) {
   if (seed_sets.empty()) throw std::invalid_argument("watermark::synchronize: no seed set");
-  return synchronize_on(m, t, sync_surface(m, o), seed_sets, o);
+  const Mesh geo = o.partition_fairing.wavelength_percent > 0 ? implicit_fairing(m, o.partition_fairing) : sync_surface(m, o);
+  return synchronize_on(m, t, geo, seed_sets, o);
 }
 
 namespace {

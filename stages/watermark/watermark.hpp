@@ -85,6 +85,10 @@ struct WatermarkOptions {
   // of Head: not one point moved) was smoothed less and gave other seeds (median 0.68 % of the diagonal away,
   // 21 of 24 patches lost); the fairing damps one surface wavelength whatever the sampling.
   FairingOptions sync_fairing;
+  // The partition and its harmonic maps on an implicitly faired copy (when its wavelength is > 0), the seeds
+  // still on the copy above: the mark's own wavelengths (band 30–126 over a patch: 2.5–5 % of the diagonal)
+  // are longer than the Taubin copy's reach, so that copy still sees the mark, and the maps slide under it.
+  FairingOptions partition_fairing;
   // Geodesic Delaunay partition. The watermark uses the circle-map construction (triangle_maps = false): its
   // lattice moves ~3× less when the seeds move by 0.2 % of the diagonal (horse: median 0.16 % against 0.45 %),
   // and re-synchronisation is what the detector needs. Cutting its circles at the geodesic circle
