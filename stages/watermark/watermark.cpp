@@ -96,16 +96,17 @@ std::vector<std::vector<umbilics::Umbilic>> seed_sets_on(const Mesh& geo, const 
 Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, const std::vector<std::vector<umbilics::Umbilic>>& sets,
                             const WatermarkOptions& o);
 
-// The surface the partition and its maps are built on: the faired copy (partition_fairing), or the seeds' own.
-Mesh partition_surface(const Mesh& m, const Mesh& seed_surface, const WatermarkOptions& o) {
-  return o.partition_fairing.wavelength_percent > 0 ? implicit_fairing(m, o.partition_fairing) : seed_surface;
+// The surface the partition and its maps are built on: the faired copy (partition_fairing), or the seeds' own
+// (sync_surface of m; `seed_surface` when it is already computed).
+Mesh partition_surface(const Mesh& m, const WatermarkOptions& o, const Mesh* seed_surface = nullptr) {
+  if (o.partition_fairing.wavelength_percent > 0) return implicit_fairing(m, o.partition_fairing);
+  return seed_surface ? *seed_surface : sync_surface(m, o);
 }
 
 // The blind detector's synchronisation of m from scratch: seeds (and partition) on one smoothed copy.
 Synchronized blind_synchronize(const Mesh& m, const Topology& t, const WatermarkOptions& o) {
   const Mesh geo = sync_surface(m, o);
-  auto sets = seed_sets_on(geo, o);
-  return synchronize_on(m, t, partition_surface(m, geo, o), sets, o);
+  return synchronize_on(m, t, partition_surface(m, o, &geo), seed_sets_on(geo, o), o);
 }
 
 }  // namespace
@@ -132,8 +133,7 @@ Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics:
 Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std::vector<umbilics::Umbilic>>& seed_sets,
                          const WatermarkOptions& o) {
   if (seed_sets.empty()) throw std::invalid_argument("watermark::synchronize: no seed set");
-  const Mesh geo = o.partition_fairing.wavelength_percent > 0 ? implicit_fairing(m, o.partition_fairing) : sync_surface(m, o);
-  return synchronize_on(m, t, geo, seed_sets, o);
+  return synchronize_on(m, t, partition_surface(m, o), seed_sets, o);
 }
 
 namespace {
