@@ -250,11 +250,8 @@ int main(int argc, char** argv) {
     Mesh cm = m0;
     cm.V = watermark::transfer(m0, s0, marked, o.level, o.transfer, o.transfer_bending);
     watermark::Synchronized su = s0;
-    remesh::RemeshOptions ro;
-    ro.level = o.level;
-    ro.merge_shared_edges = ro.merge_corners = ro.hausdorff = false;
     for (int it = 1;; ++it) {
-      su.patches = remesh::remesh(cm, s0.partition, ro);
+      su.patches = watermark::lattices(cm, s0.partition, o.level);
       int wrong_uv = 0;
       double depth = 0;
       for (std::size_t k = 0; k < su.patches.size(); ++k) {

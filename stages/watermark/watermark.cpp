@@ -59,6 +59,17 @@ void lattice_weights(double a, double b, int n, std::array<int, 3>& idx, Vec3& w
   }
 }
 
+// The lattice must be the exact image of the regular uv lattice (transfer() inverts that map), so the
+// watertight stitching of shared sides and corners is off; the Hausdorff report is not needed.
+remesh::RemeshOptions lattice_options(int level) {
+  remesh::RemeshOptions ro;
+  ro.level = level;
+  ro.merge_shared_edges = false;
+  ro.merge_corners = false;
+  ro.hausdorff = false;
+  return ro;
+}
+
 }  // namespace
 
 Mesh sync_surface(const Mesh& m, const WatermarkOptions& o) {
@@ -126,6 +137,10 @@ std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
   return bits;
 }
 
+std::vector<remesh::RemeshedPatch> lattices(const Mesh& m, const partition::Partition& p, int level) {
+  return remesh::remesh(m, p, lattice_options(level));
+}
+
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds, const WatermarkOptions& o) {
   return synchronize(m, t, std::vector<std::vector<umbilics::Umbilic>>{std::move(seeds)}, o);
 }
@@ -137,23 +152,6 @@ Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std
 }
 
 namespace {
-
-// The lattice must be the exact image of the regular uv lattice (transfer() inverts that map), so the
-// watertight stitching of shared sides and corners is off; the Hausdorff report is not needed.
-remesh::RemeshOptions lattice_options(int level) {
-  remesh::RemeshOptions ro;
-  ro.level = level;
-  ro.merge_shared_edges = false;
-  ro.merge_corners = false;
-  ro.hausdorff = false;
-  return ro;
-}
-
-// The lattices of a partition's patches re-sampled on m (the mesh the partition was built for, or the same
-// connectivity with moved points).
-std::vector<remesh::RemeshedPatch> remesh_like(const Mesh& m, const partition::Partition& p, int level) {
-  return remesh::remesh(m, p, lattice_options(level));
-}
 
 // What makes a circle-map patch's lattice (PartitionOptions::triangle_maps = false): its three seeds (surface points, in sorted
 // order), its centroid face and its radius. Two seed sets that agree on these build the same lattice.
@@ -533,7 +531,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     // normals, until the lattices read back.
     // (s is re-synchronised below, so its lattices can be replaced by the re-sampled ones.)
     for (int it = 1; it < o.transfer_iterations; ++it) {
-      s.patches = remesh_like(moved, s.partition, o.level);
+      s.patches = lattices(moved, s.partition, o.level);
       moved.V = transfer(moved, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
     }
     cur = with_canonical_positions(cur, c, moved.V);

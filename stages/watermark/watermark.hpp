@@ -175,6 +175,9 @@ struct Synchronized {
 };
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds,
                          const WatermarkOptions& o);
+// The lattices of a partition's patches sampled on m — the mesh it was built for, or the same connectivity with
+// moved points (the embedder's own uv) — exactly as synchronize() samples them (no side stitching).
+std::vector<remesh::RemeshedPatch> lattices(const Mesh& m, const partition::Partition& p, int level);
 // The same with alternative seed sets: seed_sets[0] is partitioned as above, the others add their new patches.
 Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std::vector<umbilics::Umbilic>>& seed_sets,
                          const WatermarkOptions& o);

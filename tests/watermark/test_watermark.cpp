@@ -244,12 +244,9 @@ TEST_F(BlindRoundTrip, TransferIterationsBringTheMeshCloserToTheMarkedLattices) 
     const auto e = watermark::embed(*original_, key_, *payload_, o);
     Mesh moved = c.mesh;  // the marked mesh in the original's canonical order
     for (std::size_t v = 0; v < moved.nv(); ++v) moved.V[v] = e.mesh.V[c.vertex_original[v]];
-    remesh::RemeshOptions ro;
-    ro.level = o.level;
-    ro.merge_shared_edges = ro.merge_corners = ro.hausdorff = false;
     Reading r;
     int n = 0;
-    for (const auto& p : remesh::remesh(moved, s.partition, ro)) {
+    for (const auto& p : watermark::lattices(moved, s.partition, o.level)) {
       const auto h = watermark::read_heights(*basis, p.mesh, layout, o.mark);
       for (std::size_t j = 0; j < h.bits.size(); ++j, ++n) {
         r.wrong += h.bits[j] != (*payload_)[layout.bit_of[j]];
