@@ -19,3 +19,4 @@ parameters:
   watermark.key: fig8.15
   watermark.ber_threshold: 0.1
   watermark.step: [0, 0.05, 0.1]
+  watermark.residual_fairing: 0   # the plane's heights, as measured (README); the default reads over a faired copy

@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
   }
   const std::string pert = argc > 2 ? argv[2] : "mark";
   watermark::WatermarkOptions o;
+  int refine = 0;
   o.rounds = 1;
   // Further arguments: name=value for level, first, components, strength, iterations, guard, rounds.
   for (int i = 3; i < argc; ++i) {
@@ -139,6 +140,8 @@ int main(int argc, char** argv) {
     else if (k == "agree") o.target_agreement = v;
     else if (k == "step") o.mark.step = v;
     else if (k == "bend") o.transfer_bending = v;
+    else if (k == "resid") o.residual_fairing.wavelength_percent = v;
+    else if (k == "subdiv") refine = static_cast<int>(v);
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   const Mesh in = load_mesh(argv[1]).mesh;
@@ -187,6 +190,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "unknown perturbation %s\n", pert.c_str());
     return 2;
   }
+  // subdiv=N: both meshes midpoint-subdivided N times before the synchronisation (the same surfaces, finer
+  // sampling: how much of the lattice motion is the discretisation of the maps).
+  for (int r = 0; r < refine; ++r) {
+    attacks::AttackOptions a;
+    a.type = "subdivision";
+    a.scheme = "midpoint";
+    a.strength = 1;
+    m0 = attacks::apply_attack(m0, a, 0).mesh;
+    m1 = attacks::apply_attack(m1, a, 0).mesh;
+  }
   const bool same_connectivity = m1.F == m0.F;
   double ms = 0;
   if (same_connectivity)
@@ -209,6 +222,21 @@ int main(int argc, char** argv) {
     dist.push_back(100 * best / diag);
   }
   if (std::getenv("STUDY_VERBOSE")) {
+    // The selection's near misses (points a single-decision alternative adds): is a seed the mark or the
+    // attack brings in one of them?
+    std::vector<umbilics::Umbilic> near;
+    const auto cg = canonical_order(watermark::sync_surface(m0, o));
+    auto f = o.features;
+    f.selection_only = true;
+    const auto r = umbilics::detect_robust_umbilics(cg.mesh, f);
+    const auto sets = umbilics::select_hypotheses(cg.mesh, r.scales, f.select, 80);
+    for (const auto& st : sets)
+      for (const auto& u : st) {
+        bool in = false;
+        for (const auto& v : sets.front()) in |= (u.position - v.position).norm() < 1e-12;
+        if (!in) near.push_back(u);
+      }
+    std::printf("near misses: %zu (from %zu sets)\n", near.size(), sets.size());
     for (std::size_t i = 0; i < S0.size(); ++i)
       std::printf("  seed %2zu %s score %d scale %d |H| %.3g → nearest %.3f %%\n", i, S0[i].wedge ? "W" : "T", S0[i].score, S0[i].scale,
                   std::abs(S0[i].H), dist[i]);
@@ -218,8 +246,10 @@ int main(int argc, char** argv) {
       if (!used) {
         double best = 1e300;
         for (const auto& u : S0) best = std::min(best, (u.position - S1[j].position).norm());
-        std::printf("  new  %2zu %s score %d scale %d |H| %.3g, nearest old %.3f %%\n", j, S1[j].wedge ? "W" : "T", S1[j].score, S1[j].scale,
-                    std::abs(S1[j].H), 100 * best / diag);
+        double nm = 1e300;
+        for (const auto& u : near) nm = std::min(nm, (u.position - S1[j].position).norm());
+        std::printf("  new  %2zu %s score %d scale %d |H| %.3g, nearest old %.3f %%, nearest near miss %.3f %%\n", j, S1[j].wedge ? "W" : "T", S1[j].score, S1[j].scale,
+                    std::abs(S1[j].H), 100 * best / diag, 100 * nm / diag);
       }
     }
   }
@@ -237,8 +267,8 @@ int main(int argc, char** argv) {
     double lat = 0;
     std::size_t nl = 0;
     for (std::size_t k = 0; k < s0.patches.size(); ++k) {
-      marked[k] = watermark::embed_heights(*bb, s0.patches[k].mesh, payload, layout, o.mark);
-      const auto r = watermark::read_heights(*bb, Mesh{marked[k], s0.patches[k].mesh.F}, layout, o.mark);
+      marked[k] = watermark::embed_heights(*bb, s0.patches[k].mesh, payload, layout, o.mark, watermark::patch_reference(s0, k));
+      const auto r = watermark::read_heights(*bb, Mesh{marked[k], s0.patches[k].mesh.F}, layout, o.mark, watermark::patch_reference(s0, k));
       for (std::size_t j = 0; j < r.bits.size(); ++j) wrong += r.bits[j] != payload[layout.bit_of[j]], ++total;
       for (std::size_t v = 0; v < marked[k].size(); ++v) lat += (marked[k][v] - s0.patches[k].mesh.V[v]).squaredNorm(), ++nl;
     }
@@ -252,10 +282,11 @@ int main(int argc, char** argv) {
     watermark::Synchronized su = s0;
     for (int it = 1;; ++it) {
       su.patches = watermark::lattices(cm, s0.partition, o.level);
+      su.reference = watermark::reference_lattices(cm, s0.partition, o);
       int wrong_uv = 0;
       double depth = 0;
       for (std::size_t k = 0; k < su.patches.size(); ++k) {
-        const auto r = watermark::read_heights(*bb, su.patches[k].mesh, layout, o.mark);
+        const auto r = watermark::read_heights(*bb, su.patches[k].mesh, layout, o.mark, watermark::patch_reference(su, k));
         for (std::size_t j = 0; j < r.bits.size(); ++j) wrong_uv += r.bits[j] != payload[layout.bit_of[j]], depth += std::abs(r.soft[j]);
       }
       const auto d = metrics::surface_distance(m0, cm);
@@ -264,7 +295,7 @@ int main(int argc, char** argv) {
       if (it >= o.transfer_iterations) break;
       std::vector<std::vector<Vec3>> again(su.patches.size());
       for (std::size_t k = 0; k < su.patches.size(); ++k)
-        again[k] = watermark::embed_heights(*bb, su.patches[k].mesh, payload, layout, o.mark);
+        again[k] = watermark::embed_heights(*bb, su.patches[k].mesh, payload, layout, o.mark, watermark::patch_reference(su, k));
       cm.V = watermark::transfer(cm, su, again, o.level, o.transfer, o.transfer_bending);
     }
   }
@@ -316,7 +347,8 @@ int main(int argc, char** argv) {
       const Mesh& B = s_same.patches[it->second].mesh;
       const bool rc = watermark::canonical_rotation(*bb, A, o.mark.first) != watermark::canonical_rotation(*bb, B, o.mark.first);
       rot_changed += rc;
-      const auto ra = watermark::read_heights(*bb, A, layout, o.mark), rb = watermark::read_heights(*bb, B, layout, o.mark);
+      const auto ra = watermark::read_heights(*bb, A, layout, o.mark, watermark::patch_reference(s_m, k)),
+                 rb = watermark::read_heights(*bb, B, layout, o.mark, watermark::patch_reference(s_same, static_cast<std::size_t>(it->second)));
       double lat = 0;
       for (std::size_t v = 0; v < A.nv(); ++v) lat += (A.V[v] - B.V[v]).squaredNorm();
       int f = 0;
@@ -336,13 +368,13 @@ int main(int argc, char** argv) {
     // connectivity: the lattice points keep their faces and barycentric coordinates): what the attack does to
     // the coefficients without moving the lattice.
     if (same_connectivity) {
-      remesh::RemeshOptions ro;
-      ro.level = o.level;
-      ro.hausdorff = false;
-      const auto ra_m = remesh::remesh(m0, s_m.partition, ro), ra_a = remesh::remesh(m1, s_m.partition, ro);
+      // Sampled as the detector samples (watermark::lattices: no side stitching), each over its own mesh's copy.
+      const auto ra_m = watermark::lattices(m0, s_m.partition, o.level), ra_a = watermark::lattices(m1, s_m.partition, o.level);
+      const auto ref_m = watermark::reference_lattices(m0, s_m.partition, o), ref_a = watermark::reference_lattices(m1, s_m.partition, o);
       int fl = 0, tot = 0;
       for (std::size_t k = 0; k < ra_m.size(); ++k) {
-        const auto x = watermark::read_heights(*bb, ra_m[k].mesh, layout, o.mark), y = watermark::read_heights(*bb, ra_a[k].mesh, layout, o.mark);
+        const auto x = watermark::read_heights(*bb, ra_m[k].mesh, layout, o.mark, ref_m.empty() ? nullptr : &ref_m[k]),
+                   y = watermark::read_heights(*bb, ra_a[k].mesh, layout, o.mark, ref_a.empty() ? nullptr : &ref_a[k]);
         for (std::size_t j = 0; j < x.bits.size(); ++j) fl += x.bits[j] != y.bits[j], ++tot;
       }
       std::printf("same partition and maps, heights re-sampled on the attacked mesh: flipped %d / %d\n", fl, tot);
@@ -361,7 +393,7 @@ int main(int argc, char** argv) {
       }
       for (int g = 0; g < 3; ++g) {
         auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v.empty() ? 0.0 : v[v.size() / 2]; };
-        std::printf("  band third %d: median |c| %.4f %%, triplet range %.4f %%, |dc| from the attack %.4f %% of the diagonal\n", g,
+        std::printf("  band third %d (heights over the plane): median |c| %.4f %%, triplet range %.4f %%, |dc| from the attack %.4f %% of the diagonal\n", g,
                     med(mag[g]), med(rng[g]), med(dch[g]));
       }
     }

@@ -17,6 +17,17 @@ Eigen::VectorXd heights(const std::vector<Vec3>& V, const std::vector<int>& perm
   for (std::size_t v = 0; v < V.size(); ++v) h[static_cast<Eigen::Index>(v)] = z.dot(V[perm[v]] - f.origin);
   return h;
 }
+// The same over a reference lattice R (patch order) instead of the frame's plane (HeightOptions: residual).
+Eigen::VectorXd heights(const std::vector<Vec3>& V, const std::vector<Vec3>* R, const std::vector<int>& perm, const spectral::PatchFrame& f) {
+  if (!R) return heights(V, perm, f);
+  if (R->size() != V.size())
+    throw std::invalid_argument("height triplets: reference lattice has " + std::to_string(R->size()) + " points, the patch " +
+                                std::to_string(V.size()));
+  Eigen::VectorXd h(static_cast<Eigen::Index>(V.size()));
+  const Vec3 z = f.axes.row(2).transpose();
+  for (std::size_t v = 0; v < V.size(); ++v) h[static_cast<Eigen::Index>(v)] = z.dot(V[perm[v]] - (*R)[perm[v]]);
+  return h;
+}
 
 void check(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout, const char* where) {
   if (static_cast<int>(patch.nv()) != b.vertices())
@@ -145,12 +156,12 @@ int canonical_rotation(const spectral::SpectralBasis& b, const Mesh& patch, int 
 }
 
 spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout,
-                                      const HeightOptions& o) {
+                                      const HeightOptions& o, const std::vector<Vec3>* reference) {
   check(b, patch, layout, "read_heights");
   if (o.cells < 2 || o.cells % 2 != 0) throw std::invalid_argument("read_heights: cells must be even and >= 2");
   const auto perm = spectral::rotate_lattice(b.level, canonical_rotation(b, patch, layout.first));
   const int T = static_cast<int>(layout.bit_of.size());
-  const Eigen::VectorXd C = b.analysis.middleRows(layout.first, 3 * T) * heights(patch.V, perm, spectral::patch_frame(patch, 0));
+  const Eigen::VectorXd C = b.analysis.middleRows(layout.first, 3 * T) * heights(patch.V, reference, perm, spectral::patch_frame(patch, 0));
   spectral::TripletReading r;
   r.bits.resize(T);
   r.soft.resize(T);
@@ -166,7 +177,7 @@ spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Me
 }
 
 std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& patch, const std::vector<std::uint8_t>& payload,
-                                const spectral::BitLayout& layout, const HeightOptions& o) {
+                                const spectral::BitLayout& layout, const HeightOptions& o, const std::vector<Vec3>* reference) {
   check(b, patch, layout, "embed_heights");
   if (!(o.strength > 0 && o.strength <= 1)) throw std::invalid_argument("embed_heights: strength must be in (0, 1]");
   if (o.cells < 2 || o.cells % 2 != 0) throw std::invalid_argument("embed_heights: cells must be even and >= 2");
@@ -196,7 +207,7 @@ std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& pa
   for (int it = 0; it < o.iterations; ++it) {
     // Re-read what `read_heights` will see: the frame of the current points.
     const auto f = spectral::patch_frame(Mesh{cur, patch.F}, 0);
-    const Eigen::VectorXd C = b.analysis.middleRows(layout.first, 3 * T) * heights(cur, perm, f);
+    const Eigen::VectorXd C = b.analysis.middleRows(layout.first, 3 * T) * heights(cur, reference, perm, f);
     Eigen::VectorXd dC = Eigen::VectorXd::Zero(end);
     bool any = false;
     const double delta = band_step(C, o);

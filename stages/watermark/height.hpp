@@ -1,6 +1,9 @@
 #pragma once
 // Height triplets: the spectral triplet scheme (§8.4, Cayre et al. 2003) applied to the one coordinate of a
-// remeshed patch that a blind detector can read back — its height over the patch's own plane.
+// remeshed patch that a blind detector can read back — its height over the patch's own plane, or (session 11,
+// WatermarkOptions::residual_fairing) over the same lattice sampled on a faired copy of the mesh, which keeps
+// the patch's shape out of the heights and with it most of their sensitivity to where the harmonic map puts
+// the lattice points.
 //
 // Why not Cayre's (P_i, Q_i, R_i) of x, y, z on one eigenvector: the x and y coordinates of a remeshed lattice
 // are its parameterization (where the harmonic map puts the lattice points), not the surface's shape. The mark
@@ -55,6 +58,10 @@ struct HeightOptions {
   // none of them; MRMS 0.029 / 0.040 / 0.025 % against 0.020 / 0.014 / 0.014 %. Without attack
   // (configs/watermark_closed.yaml and the shared hand.off) it reads the payload on 16 of the 18 closed
   // meshes (one bit missed on elephant and the default hand), 0 on 14 (this key).
+  // With the heights read over a faired copy (WatermarkOptions::residual_fairing) the band's rms is the fine
+  // relief's, several times smaller than the shape's over a plane, and this floor makes marks that small (MRMS
+  // 0.002 % on Head): use 0.2 there, measured over three keys (configs/sweep_keys.yaml, README "Session 11"):
+  // 0.1 / 0.15 / 0.2 recover 13 / 17 / 28 of the 36 attacked cells, at mean MRMS up to 0.014 / 0.023 / 0.029 %.
   double step = 0.05;
   // Margin, as a fraction of half a cell: the median is moved (if needed) to at least this far inside its
   // cell from the cell's borders. (0, 1]; 1 = the cell's centre.
@@ -98,12 +105,14 @@ spectral::BitLayout height_layout(std::uint64_t key, const HeightOptions& o, int
 // Rotation (0..2, spectral::rotate_lattice) in which a patch is read and written.
 int canonical_rotation(const spectral::SpectralBasis& b, const Mesh& patch, int first);
 
-// Reads the height triplets of a patch (in its canonical rotation).
+// Reads the height triplets of a patch (in its canonical rotation). With `reference` (the same lattice sampled on
+// a faired copy, patch order: WatermarkOptions::residual_fairing) the heights are measured from it instead of
+// from the patch's plane.
 spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout,
-                                      const HeightOptions& o);
+                                      const HeightOptions& o, const std::vector<Vec3>* reference = nullptr);
 
 // Marks the patch: returns new lattice positions (patch order), each moved along its own vertex normal.
 std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& patch, const std::vector<std::uint8_t>& payload,
-                                const spectral::BitLayout& layout, const HeightOptions& o);
+                                const spectral::BitLayout& layout, const HeightOptions& o, const std::vector<Vec3>* reference = nullptr);
 
 }  // namespace umbi::watermark

@@ -137,8 +137,25 @@ std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
   return bits;
 }
 
+const std::vector<Vec3>* patch_reference(const Synchronized& s, std::size_t k) {
+  return k < s.reference.size() ? &s.reference[k] : nullptr;
+}
+
 std::vector<remesh::RemeshedPatch> lattices(const Mesh& m, const partition::Partition& p, int level) {
   return remesh::remesh(m, p, lattice_options(level));
+}
+
+namespace {
+// The lattice points of p's patches on `faired` (m's faired copy: same connectivity), appended to out.
+void append_references(const Mesh& faired, const partition::Partition& p, int level, std::vector<std::vector<Vec3>>& out) {
+  for (auto& r : lattices(faired, p, level)) out.push_back(std::move(r.mesh.V));
+}
+}  // namespace
+
+std::vector<std::vector<Vec3>> reference_lattices(const Mesh& m, const partition::Partition& p, const WatermarkOptions& o) {
+  std::vector<std::vector<Vec3>> out;
+  if (o.residual_fairing.wavelength_percent > 0) append_references(implicit_fairing(m, o.residual_fairing), p, o.level, out);
+  return out;
 }
 
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds, const WatermarkOptions& o) {
@@ -186,15 +203,21 @@ Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, c
   const remesh::RemeshOptions ro = lattice_options(o.level);
   Synchronized s;
   s.seeds = sets.front();
+  const Mesh ref = o.residual_fairing.wavelength_percent > 0 ? implicit_fairing(m, o.residual_fairing) : Mesh{};
+  const auto add_references = [&](const partition::Partition& p) {
+    if (ref.nv() > 0) append_references(ref, p, o.level, s.reference);
+  };
   if (sets.size() == 1) {
     s.partition = partition::partition(geo, t, points_of(s.seeds), o.partition);
     s.patches = remesh::remesh(m, s.partition, ro);
+    add_references(s.partition);
     return s;
   }
   // The alternative sets differ from the first by one seed: most circle patches are bit-identical and reused.
   partition::PartitionCache cache;
   s.partition = partition::partition(geo, t, points_of(s.seeds), o.partition, cache);
   s.patches = remesh::remesh(m, s.partition, ro);
+  add_references(s.partition);
   std::map<PatchKey, int> pooled;
   s.hypothesis_patches.emplace_back();
   for (std::size_t k = 0; k < s.partition.patches.size(); ++k) {
@@ -225,6 +248,7 @@ Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, c
       if (added) fresh.patches.push_back(std::move(P));
     }
     for (auto& r : remesh::remesh(m, fresh, ro)) s.alternative_patches.push_back(std::move(r));
+    add_references(fresh);
   }
   return s;
 }
@@ -271,7 +295,7 @@ Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, 
       d.patches[k].seeds = lattice_of(k).seeds;
       const Mesh& lattice = lattice_of(k).mesh;
       d.patches[k].rotation = canonical_rotation(*basis, lattice, o.mark.first);
-      votes[k] = spectral::vote(read_heights(*basis, lattice, layout, o.mark), layout, o.payload_bits);
+      votes[k] = spectral::vote(read_heights(*basis, lattice, layout, o.mark, patch_reference(s, k)), layout, o.payload_bits);
       d.patches[k].bits = votes[k].bits;
     }
   });
@@ -519,7 +543,8 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     const auto mark_patches = [&](const Synchronized& on) {
       std::vector<std::vector<Vec3>> marked(on.patches.size());
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, on.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k < r.end(); ++k) marked[k] = embed_heights(*basis, on.patches[k].mesh, payload, layout, o.mark);
+        for (std::size_t k = r.begin(); k < r.end(); ++k)
+          marked[k] = embed_heights(*basis, on.patches[k].mesh, payload, layout, o.mark, patch_reference(on, k));
       });
       return marked;
     };
@@ -532,6 +557,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     // (s is re-synchronised below, so its lattices can be replaced by the re-sampled ones.)
     for (int it = 1; it < o.transfer_iterations; ++it) {
       s.patches = lattices(moved, s.partition, o.level);
+      s.reference = reference_lattices(moved, s.partition, o);
       moved.V = transfer(moved, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
     }
     cur = with_canonical_positions(cur, c, moved.V);

@@ -9,7 +9,10 @@
 //    eigenvectors, because only the surface's shape — not the lattice's in-plane coordinates, which are the
 //    parameterization — survives the transfer to the original vertices and the detector's re-sampling. The
 //    rule is Cayre's on finer cells (HeightOptions::cells), in a low band (30–126) and with a guard window
-//    that keeps the mark off the seeds and the patch sides.
+//    that keeps the mark off the seeds and the patch sides. Optionally (residual_fairing) the height is
+//    measured from the same lattice sampled on a faired copy rather than from the plane: the residual holds
+//    the fine relief and the mark without the patch's shape, so a lattice that the detector's maps put
+//    slightly elsewhere (re-sampled surfaces) reads nearly the same.
 //  * Transfer (Fig. 8.13). The chapter projects the original points on the watermarked remeshed surface along
 //    their normals. Taken literally that replaces the mesh by its lattice approximation and flattens every
 //    detail finer than the lattice spacing; we move the original vertices along their normals instead, by
@@ -89,6 +92,25 @@ struct WatermarkOptions {
   // still on the copy above: the mark's own wavelengths (band 30–126 over a patch: 2.5–5 % of the diagonal)
   // are longer than the Taubin copy's reach, so that copy still sees the mark, and the maps slide under it.
   FairingOptions partition_fairing;
+  // Heights read from a faired copy of the mesh (when its wavelength is > 0) instead of from each patch's
+  // plane: the lattice point's offset from the same (face, barycentric) point of the copy, along the patch's
+  // normal. A plane's heights hold the patch's whole shape (its bowl, slopes of 0.5 near the sides), so a
+  // tangential slide δ of the lattice changes them by ~slope·δ; the residual over a copy faired below the
+  // band's wavelengths holds only the fine relief and the mark, whose slopes are many times smaller. Re-sampling
+  // the surface (decimation, subdivision) slides the lattices (Head, decimation 5 %, same seeds: median
+  // 0.21 % of the diagonal; 1-to-4 midpoint subdivision, not one point moved: 0.13 %). Only the same
+  // (face, barycentric) point of the copy is needed, so the offset slides with the lattice point. Faired at
+  // 10 % of the diagonal, twice the mark's longest wavelengths (2.5–5 %), the copy barely carries the mark, so
+  // the detector's copy of the marked mesh is nearly the embedder's. Measured over three keys
+  // (configs/sweep_keys.yaml, Bunny / Horse / Head × noise 0.02 %, smoothing 2, decimation 5 %, cropping 1 %;
+  // README "Session 11"): 10 with HeightOptions::step 0.2 recovers 28 of the 36 attacked cells (Bunny 10,
+  // Horse 9, Head 9) against 17 over the plane, at mean MRMS 0.025 / 0.017 / 0.029 % of the diagonal instead
+  // of 0.018 / 0.012 / 0.024 %, and decimation 5 % on 5 of its 9 cells (none before); it reads all 18 closed
+  // meshes with 30 rounds (elephant after 23). Not yet the default: with it the marked bunny-libigl of
+  // BlindRoundTrip (key 0x5eed) is no longer RST-invariant — two of its 52 circle patches are built with a
+  // radius 1.25× larger after a similarity (the partition's growth step, build_patch), a near-tie of the
+  // partition that the plane's marked mesh does not hit. 0 = over the plane.
+  FairingOptions residual_fairing;
   // Geodesic Delaunay partition. The watermark uses the circle-map construction (triangle_maps = false): its
   // lattice moves ~3× less when the seeds move by 0.2 % of the diagonal (horse: median 0.16 % against 0.45 %),
   // and re-synchronisation is what the detector needs. Cutting its circles at the geodesic circle
@@ -124,6 +146,8 @@ struct WatermarkOptions {
   // read after 8–9 rounds); 20 since session 7, for the key-independence of the coarsest meshes: over keys
   // k1…k12 (`umbibatch embed`) 10 rounds read hand-small 7, elephant 6 and the default hand 7 of 12, 20 rounds
   // 11, 10 and 9 (spot and bunny-libigl 12 of 12 in ≤ 6 rounds), at MRMS up to 0.079 % for the late ones.
+  // With the residual heights (residual_fairing 10, step 0.2) elephant reads with key "0x5eed" only after 23
+  // rounds (MRMS 0.053 %), every other closed mesh in 1–19: use 30 there.
   int rounds = 20;
   // The rounds stop once the blind detector reads the payload and its mean patch agreement reaches this
   // (0: at the first exact reading). Agreement is the margin an attack has to eat: a state read exactly with
@@ -172,12 +196,20 @@ struct Synchronized {
   // Per seed set (the first one included), its patches as indices into patches followed by
   // alternative_patches; empty when there is one set only.
   std::vector<std::vector<int>> hypothesis_patches;
+  // WatermarkOptions::residual_fairing > 0: per patch (patches, then alternative_patches) the same lattice
+  // sampled on the faired copy of m, the reference the heights are read from; empty otherwise.
+  std::vector<std::vector<Vec3>> reference;
 };
+// The reference lattice of patch k of s (Synchronized::reference), nullptr when heights are read from the plane.
+const std::vector<Vec3>* patch_reference(const Synchronized& s, std::size_t k);
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds,
                          const WatermarkOptions& o);
 // The lattices of a partition's patches sampled on m — the mesh it was built for, or the same connectivity with
 // moved points (the embedder's own uv) — exactly as synchronize() samples them (no side stitching).
 std::vector<remesh::RemeshedPatch> lattices(const Mesh& m, const partition::Partition& p, int level);
+// The reference lattices of those patches (Synchronized::reference): the same sampling of m's faired copy
+// (WatermarkOptions::residual_fairing; empty when that is off).
+std::vector<std::vector<Vec3>> reference_lattices(const Mesh& m, const partition::Partition& p, const WatermarkOptions& o);
 // The same with alternative seed sets: seed_sets[0] is partitioned as above, the others add their new patches.
 Synchronized synchronize(const Mesh& m, const Topology& t, const std::vector<std::vector<umbilics::Umbilic>>& seed_sets,
                          const WatermarkOptions& o);

@@ -153,6 +153,55 @@ TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
   EXPECT_EQ(canonical_rotation(*basis, patch, o.first), canonical_rotation(*basis, out, o.first));
 }
 
+// Heights from a reference (WatermarkOptions::residual_fairing) against heights from the patch's plane, under a
+// non-uniform tangential slide of the lattice (what re-sampling the surface does to the harmonic maps): on a bowl
+// of slope up to ~0.5 with a fine relief, the plane's heights change by slope · slide, which the band sees;
+// the residual over the bowl (sampled at the same parameters, as the faired copy is) changes only by the
+// relief's own gradient. Payload-free: bits of the band read before and after the slide.
+TEST(ResidualHeights, SlidingTheLatticeFlipsFewerTripletsThanHeightsOverThePlane) {
+  HeightOptions o;
+  o.step = 0.05;  // the plane's floor (HeightOptions::step), used for both readings
+  const int bits = 16;
+  const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
+  const auto layout = height_layout(42, o, bits);
+  const auto bowl = [](double x, double y) { return 0.5 * (x * x + y * y); };
+  const auto relief = [](double x, double y) { return 0.004 * std::sin(23 * x + 1) * std::cos(19 * y) + 0.003 * std::cos(17 * x - 29 * y); };
+  // The lattice at parameters (x, y) + slide · (sin(45y + φ), cos(41x + φ)): 0.02 lattice spacings at most,
+  // varying over a few of them (a discrete map's error varies from mesh triangle to triangle); four phases φ.
+  const auto sample = [&](double slide, double phase, bool with_relief) {
+    Mesh m = remesh::regular_triangle(5);
+    for (Vec3& p : m.V) {
+      double x = p.x() + 0.5 * p.y(), y = std::sqrt(3.0) / 2 * p.y();
+      x += slide * std::sin(45 * y + phase);
+      y += slide * std::cos(41 * x + phase);
+      p = Vec3(x, y, bowl(x, y) + (with_relief ? relief(x, y) : 0.0));
+    }
+    return m;
+  };
+  const auto flips = [&](const spectral::TripletReading& x, const spectral::TripletReading& y) {
+    int n = 0;
+    for (std::size_t j = 0; j < x.bits.size(); ++j) n += x.bits[j] != y.bits[j];
+    return n;
+  };
+  const Mesh a = sample(0, 0, true), ra = sample(0, 0, false);
+  int plane = 0, residual = 0;
+  for (int phase = 0; phase < 4; ++phase) {
+    const Mesh b = sample(0.02 / 32, phase, true), rb = sample(0.02 / 32, phase, false);
+    plane += flips(read_heights(*basis, a, layout, o), read_heights(*basis, b, layout, o));
+    residual += flips(read_heights(*basis, a, layout, o, &ra.V), read_heights(*basis, b, layout, o, &rb.V));
+  }
+  std::printf("triplets flipped by the slides: %d over the plane, %d over the reference (of 4 x %zu)\n", plane, residual,
+              layout.bit_of.size());
+  EXPECT_GT(plane, 16);
+  EXPECT_LT(2 * residual, plane);
+  // The embedding over a reference reads back over the same reference; a reference of another size is refused.
+  const auto payload = default_payload(42, bits);
+  const auto marked = embed_heights(*basis, a, payload, layout, o, &ra.V);
+  EXPECT_EQ(spectral::vote(read_heights(*basis, Mesh{marked, a.F}, layout, o, &ra.V), layout, bits).bits, payload);
+  const std::vector<Vec3> short_reference(3);
+  EXPECT_THROW(read_heights(*basis, a, layout, o, &short_reference), std::invalid_argument);
+}
+
 // A patch folded over itself in its middle: the cross-section along x is the curve (x − 0.25 sin 2π(x − ½),
 // 0.3 cos 2π(x − ½)), which runs backwards around x = ½, so there the normals turn away from the patch plane
 // (cos(n, z) < 0) and a motion along +n lowers the height. The embedding must still write the payload, and
@@ -171,6 +220,7 @@ TEST(GuardedEmbedding, FoldedPatchIsMarkedWithoutSpikes) {
     ASSERT_GT(turned, 20);  // the fold is there
   }
   HeightOptions o;
+  o.step = 0.05;  // heights over the plane, with the plane's floor (the bounds below were measured with it)
   const int bits = 16;
   const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
   const auto layout = height_layout(7, o, bits);

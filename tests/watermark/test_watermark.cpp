@@ -246,8 +246,10 @@ TEST_F(BlindRoundTrip, TransferIterationsBringTheMeshCloserToTheMarkedLattices) 
     for (std::size_t v = 0; v < moved.nv(); ++v) moved.V[v] = e.mesh.V[c.vertex_original[v]];
     Reading r;
     int n = 0;
-    for (const auto& p : watermark::lattices(moved, s.partition, o.level)) {
-      const auto h = watermark::read_heights(*basis, p.mesh, layout, o.mark);
+    const auto lattices = watermark::lattices(moved, s.partition, o.level);
+    const auto references = watermark::reference_lattices(moved, s.partition, o);
+    for (std::size_t k = 0; k < lattices.size(); ++k) {
+      const auto h = watermark::read_heights(*basis, lattices[k].mesh, layout, o.mark, references.empty() ? nullptr : &references[k]);
       for (std::size_t j = 0; j < h.bits.size(); ++j, ++n) {
         r.wrong += h.bits[j] != (*payload_)[layout.bit_of[j]];
         r.depth += std::abs(h.soft[j]);
@@ -290,7 +292,9 @@ TEST_F(BlindRoundTrip, AlternativeSeedSetsAgreeAtLeastAsWellAndShareMostPatches)
   EXPECT_GT(d.hypotheses, 1);
   EXPECT_LE(d.hypotheses, 7);
   EXPECT_GE(d.agreement, d0.agreement);
-  if (d.hypothesis == 0) EXPECT_EQ(d.bits, d0.bits);
+  if (d.hypothesis == 0) {
+    EXPECT_EQ(d.bits, d0.bits);
+  }
   for (const auto& pr : d.patches) EXPECT_EQ(pr.hypothesis, d.hypothesis);
 
   const CanonicalMesh c = canonical_order(marked_->mesh);
@@ -315,6 +319,23 @@ TEST_F(BlindRoundTrip, AlternativeSeedSetsAgreeAtLeastAsWellAndShareMostPatches)
   EXPECT_EQ(dr.bits, d.bits);
   EXPECT_EQ(dr.hypothesis, d.hypothesis);
   EXPECT_EQ(dr.agreement, d.agreement);
+}
+
+// Heights read over the faired copy (WatermarkOptions::residual_fairing, with the floor it needs): the whole
+// chain, blind and from scratch, still reads the payload; the embedder's check is again the detector's reading.
+TEST_F(BlindRoundTrip, ResidualHeightsReadThePayloadBlind) {
+  watermark::WatermarkOptions o = *options_;
+  o.residual_fairing.wavelength_percent = 10;
+  o.mark.step = 0.2;
+  o.rounds = 30;
+  const auto e = watermark::embed(*original_, key_, *payload_, o);
+  const auto d = watermark::detect(e.mesh, key_, o, payload_);
+  std::printf("residual heights: %d rounds, MRMS %.4f %%, blind BER %.3f, agreement %.3f\n", e.rounds, e.mrms_percent, d.ber, d.agreement);
+  EXPECT_TRUE(d.recovered) << "blind BER " << d.ber;
+  EXPECT_EQ(d.bits, e.check.bits);
+  EXPECT_LT(e.mrms_percent, 0.05);
+  // Read over the plane instead, the same marked mesh gives no payload.
+  EXPECT_FALSE(watermark::detect(e.mesh, key_, *options_, payload_).recovered);
 }
 
 // A rotation, uniform scaling and translation of the marked mesh changes no bit the detector reads.
