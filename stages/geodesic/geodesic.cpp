@@ -202,16 +202,23 @@ SurfacePoint vertex_point(const Mesh& m, const Topology& t, int v) {
     throw std::invalid_argument("geodesic::vertex_point: vertex " + std::to_string(v) + " out of range");
   if (t.vf_offset.size() != m.nv() + 1) throw std::invalid_argument("geodesic::vertex_point: topology does not match the mesh");
   if (!has_face(t, v)) throw std::invalid_argument("geodesic::vertex_point: vertex " + std::to_string(v) + " has no face");
-  // The incident face is chosen by its corners' positions (sorted, lexicographically smallest), not by its
-  // index: callers that use the face itself (the partition locates seeds by their face) then see the same
-  // point after a relabelling of the mesh.
+  // The incident face is chosen by its area (the largest), then by its corners' positions (sorted,
+  // lexicographically smallest), not by its index: callers that use the face itself (the partition locates
+  // seeds by their face, and grows a circle until the seeds' faces are inside) then see the same point after a
+  // relabelling of the mesh. Area first because a lexicographic order of positions is not kept by a rotation:
+  // a virtual seed then sat in another face after an RST attack, and a circle patch needed one growth step
+  // more (bunny-libigl marked, BlindRoundTrip). Exact area ties (regular synthetic meshes) fall back on the
+  // positions.
   SurfacePoint p;
   const auto key = [&](int f) {
     std::array<Vec3, 3> c{m.V[m.F[f][0]], m.V[m.F[f][1]], m.V[m.F[f][2]]};
     std::sort(c.begin(), c.end(), lex_less);
     return c;
   };
+  const auto area2 = [](const std::array<Vec3, 3>& c) { return (c[1] - c[0]).cross(c[2] - c[0]).squaredNorm(); };
   const auto less_key = [&](const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+    const double aa = area2(a), ab = area2(b);
+    if (aa != ab) return aa > ab;
     for (int k = 0; k < 3; ++k) {
       if (lex_less(a[k], b[k])) return true;
       if (lex_less(b[k], a[k])) return false;

@@ -1,9 +1,9 @@
 #pragma once
 // Height triplets: the spectral triplet scheme (§8.4, Cayre et al. 2003) applied to the one coordinate of a
-// remeshed patch that a blind detector can read back — its height over the patch's own plane, or (session 11,
-// WatermarkOptions::residual_fairing) over the same lattice sampled on a faired copy of the mesh, which keeps
-// the patch's shape out of the heights and with it most of their sensitivity to where the harmonic map puts
-// the lattice points.
+// remeshed patch that a blind detector can read back — its height over the patch's own plane, or (the default
+// since session 11, WatermarkOptions::residual_fairing) over the same lattice sampled on a faired copy of the
+// mesh, which keeps the patch's shape out of the heights and with it most of their sensitivity to where the
+// harmonic map puts the lattice points.
 //
 // Why not Cayre's (P_i, Q_i, R_i) of x, y, z on one eigenvector: the x and y coordinates of a remeshed lattice
 // are its parameterization (where the harmonic map puts the lattice points), not the surface's shape. The mark
@@ -52,7 +52,7 @@ struct HeightOptions {
   // to the coefficients (Head, band 30–126: ranges 0.2–0.95 % of the diagonal, noise of 0.02 % changes a
   // coefficient by 0.007–0.009 %, a third of the triplets' half-cells with 32 cells). The floor is relative to
   // the band (RST changes nothing; a smoothing that damps the band scales floor and ranges alike), and the
-  // count changes only where an attack moves a range across a factor of 2. Default 0.05, measured
+  // count changes only where an attack moves a range across a factor of 2. Over the plane 0.05, measured
   // (configs/sweep_step.yaml, Bunny / Horse / Head): it keeps the payload after noise 0.01 % of the diagonal
   // on all three, 2 smoothing iterations and 11-bit quantization on Bunny and Head, where 0 keeps it after
   // none of them; MRMS 0.029 / 0.040 / 0.025 % against 0.020 / 0.014 / 0.014 %. Without attack
@@ -60,9 +60,10 @@ struct HeightOptions {
   // meshes (one bit missed on elephant and the default hand), 0 on 14 (this key).
   // With the heights read over a faired copy (WatermarkOptions::residual_fairing) the band's rms is the fine
   // relief's, several times smaller than the shape's over a plane, and this floor makes marks that small (MRMS
-  // 0.002 % on Head): use 0.2 there, measured over three keys (configs/sweep_keys.yaml, README "Session 11"):
-  // 0.1 / 0.15 / 0.2 recover 13 / 17 / 28 of the 36 attacked cells, at mean MRMS up to 0.014 / 0.023 / 0.029 %.
-  double step = 0.05;
+  // 0.002 % on Head): 0.2, the default since session 11, measured over three keys (configs/sweep_keys.yaml,
+  // README "Session 11"): 0.1 / 0.15 / 0.2 recover 13 / 17 / 28 of the 36 attacked cells, at mean MRMS up to
+  // 0.014 / 0.023 / 0.029 %. Over the plane (residual_fairing 0) use 0.05, the value measured above.
+  double step = 0.2;
   // Margin, as a fraction of half a cell: the median is moved (if needed) to at least this far inside its
   // cell from the cell's borders. (0, 1]; 1 = the cell's centre.
   double strength = 1.0;

@@ -9,10 +9,10 @@
 //    eigenvectors, because only the surface's shape — not the lattice's in-plane coordinates, which are the
 //    parameterization — survives the transfer to the original vertices and the detector's re-sampling. The
 //    rule is Cayre's on finer cells (HeightOptions::cells), in a low band (30–126) and with a guard window
-//    that keeps the mark off the seeds and the patch sides. Optionally (residual_fairing) the height is
-//    measured from the same lattice sampled on a faired copy rather than from the plane: the residual holds
-//    the fine relief and the mark without the patch's shape, so a lattice that the detector's maps put
-//    slightly elsewhere (re-sampled surfaces) reads nearly the same.
+//    that keeps the mark off the seeds and the patch sides. Since session 11 the height is measured from the
+//    same lattice sampled on a copy faired at 10 % of the diagonal (residual_fairing) rather than from the
+//    plane: the residual holds the fine relief and the mark without the patch's shape, so a lattice that the
+//    detector's maps put slightly elsewhere (re-sampled surfaces) reads nearly the same.
 //  * Transfer (Fig. 8.13). The chapter projects the original points on the watermarked remeshed surface along
 //    their normals. Taken literally that replaces the mesh by its lattice approximation and flattens every
 //    detail finer than the lattice spacing; we move the original vertices along their normals instead, by
@@ -106,11 +106,12 @@ struct WatermarkOptions {
   // README "Session 11"): 10 with HeightOptions::step 0.2 recovers 28 of the 36 attacked cells (Bunny 10,
   // Horse 9, Head 9) against 17 over the plane, at mean MRMS 0.025 / 0.017 / 0.029 % of the diagonal instead
   // of 0.018 / 0.012 / 0.024 %, and decimation 5 % on 5 of its 9 cells (none before); it reads all 18 closed
-  // meshes with 30 rounds (elephant after 23). Not yet the default: with it the marked bunny-libigl of
-  // BlindRoundTrip (key 0x5eed) is no longer RST-invariant — two of its 52 circle patches are built with a
-  // radius 1.25× larger after a similarity (the partition's growth step, build_patch), a near-tie of the
-  // partition that the plane's marked mesh does not hit. 0 = over the plane.
-  FairingOptions residual_fairing;
+  // meshes with 30 rounds (elephant after 23). 0 = over the plane (the default until session 11).
+  FairingOptions residual_fairing = [] {
+    FairingOptions f;
+    f.wavelength_percent = 10;
+    return f;
+  }();
   // Geodesic Delaunay partition. The watermark uses the circle-map construction (triangle_maps = false): its
   // lattice moves ~3× less when the seeds move by 0.2 % of the diagonal (horse: median 0.16 % against 0.45 %),
   // and re-synchronisation is what the detector needs. Cutting its circles at the geodesic circle
@@ -146,9 +147,9 @@ struct WatermarkOptions {
   // read after 8–9 rounds); 20 since session 7, for the key-independence of the coarsest meshes: over keys
   // k1…k12 (`umbibatch embed`) 10 rounds read hand-small 7, elephant 6 and the default hand 7 of 12, 20 rounds
   // 11, 10 and 9 (spot and bunny-libigl 12 of 12 in ≤ 6 rounds), at MRMS up to 0.079 % for the late ones.
-  // With the residual heights (residual_fairing 10, step 0.2) elephant reads with key "0x5eed" only after 23
-  // rounds (MRMS 0.053 %), every other closed mesh in 1–19: use 30 there.
-  int rounds = 20;
+  // 30 since session 11: with the residual heights (residual_fairing) elephant read with key "0x5eed" only
+  // after 23 rounds (MRMS 0.053 %), every other closed mesh in 1–19.
+  int rounds = 30;
   // The rounds stop once the blind detector reads the payload and its mean patch agreement reaches this
   // (0: at the first exact reading). Agreement is the margin an attack has to eat: a state read exactly with
   // agreement 0.4 (a third of the triplets wrong) falls to the first small perturbation.

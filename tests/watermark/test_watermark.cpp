@@ -321,21 +321,23 @@ TEST_F(BlindRoundTrip, AlternativeSeedSetsAgreeAtLeastAsWellAndShareMostPatches)
   EXPECT_EQ(dr.agreement, d.agreement);
 }
 
-// Heights read over the faired copy (WatermarkOptions::residual_fairing, with the floor it needs): the whole
-// chain, blind and from scratch, still reads the payload; the embedder's check is again the detector's reading.
-TEST_F(BlindRoundTrip, ResidualHeightsReadThePayloadBlind) {
-  watermark::WatermarkOptions o = *options_;
-  o.residual_fairing.wavelength_percent = 10;
-  o.mark.step = 0.2;
-  o.rounds = 30;
-  const auto e = watermark::embed(*original_, key_, *payload_, o);
-  const auto d = watermark::detect(e.mesh, key_, o, payload_);
-  std::printf("residual heights: %d rounds, MRMS %.4f %%, blind BER %.3f, agreement %.3f\n", e.rounds, e.mrms_percent, d.ber, d.agreement);
+// Heights read over the faired copy (the default, WatermarkOptions::residual_fairing) against heights over
+// the patch's plane (residual_fairing 0, with the plane's floor 0.05): both chains read their own payload
+// blind, and each one's marked mesh read the other way gives no payload — the two readings are different
+// functions of the surface.
+TEST_F(BlindRoundTrip, ResidualAndPlaneHeightsEachReadTheirOwnMark) {
+  watermark::WatermarkOptions plane = *options_;
+  plane.residual_fairing.wavelength_percent = 0;
+  plane.mark.step = 0.05;
+  plane.rounds = 20;
+  const auto e = watermark::embed(*original_, key_, *payload_, plane);
+  const auto d = watermark::detect(e.mesh, key_, plane, payload_);
+  std::printf("plane heights: %d rounds, MRMS %.4f %%, blind BER %.3f, agreement %.3f; residual: MRMS %.4f %%, %d rounds\n", e.rounds,
+              e.mrms_percent, d.ber, d.agreement, marked_->mrms_percent, marked_->rounds);
   EXPECT_TRUE(d.recovered) << "blind BER " << d.ber;
   EXPECT_EQ(d.bits, e.check.bits);
-  EXPECT_LT(e.mrms_percent, 0.05);
-  // Read over the plane instead, the same marked mesh gives no payload.
   EXPECT_FALSE(watermark::detect(e.mesh, key_, *options_, payload_).recovered);
+  EXPECT_FALSE(watermark::detect(marked_->mesh, key_, plane, payload_).recovered);
 }
 
 // A rotation, uniform scaling and translation of the marked mesh changes no bit the detector reads.
