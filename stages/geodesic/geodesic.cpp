@@ -202,23 +202,41 @@ SurfacePoint vertex_point(const Mesh& m, const Topology& t, int v) {
     throw std::invalid_argument("geodesic::vertex_point: vertex " + std::to_string(v) + " out of range");
   if (t.vf_offset.size() != m.nv() + 1) throw std::invalid_argument("geodesic::vertex_point: topology does not match the mesh");
   if (!has_face(t, v)) throw std::invalid_argument("geodesic::vertex_point: vertex " + std::to_string(v) + " has no face");
-  // The incident face is chosen by its area (the largest), then by its corners' positions (sorted,
-  // lexicographically smallest), not by its index: callers that use the face itself (the partition locates
-  // seeds by their face, and grows a circle until the seeds' faces are inside) then see the same point after a
-  // relabelling of the mesh. Area first because a lexicographic order of positions is not kept by a rotation:
-  // a virtual seed then sat in another face after an RST attack, and a circle patch needed one growth step
-  // more (bunny-libigl marked, BlindRoundTrip). Exact area ties (regular synthetic meshes) fall back on the
-  // positions.
+  // The incident face is chosen by similarity invariants (largest area, then angle at v, then edge lengths),
+  // then by its corners' positions (sorted, lexicographically smallest), not by its index: callers that use
+  // the face itself (the partition locates seeds by their face, and grows a circle until the seeds' faces are
+  // inside) then see the same point after a relabelling of the mesh. Invariants first because a lexicographic
+  // order of positions is not kept by a rotation: a virtual seed then sat in another face after an RST attack,
+  // and a circle patch needed one growth step more (bunny-libigl marked, BlindRoundTrip). Faces tied on all
+  // three (up to rounding) fall back on the positions.
   SurfacePoint p;
   const auto key = [&](int f) {
     std::array<Vec3, 3> c{m.V[m.F[f][0]], m.V[m.F[f][1]], m.V[m.F[f][2]]};
     std::sort(c.begin(), c.end(), lex_less);
     return c;
   };
-  const auto area2 = [](const std::array<Vec3, 3>& c) { return (c[1] - c[0]).cross(c[2] - c[0]).squaredNorm(); };
+  // Similarity invariants of an incident face, compared in turn up to rounding (relative 1e-9): its area, its
+  // angle at v, the sum of its squared edge lengths. Congruent faces around a vertex (subdivided or regular
+  // meshes) tie on area up to rounding, which a rotation changes; the angle at v usually tells them apart.
+  const auto invariants = [&](int f) {
+    std::array<Vec3, 3> c{m.V[m.F[f][0]], m.V[m.F[f][1]], m.V[m.F[f][2]]};
+    int k = 0;
+    while (m.F[f][k] != v) ++k;
+    const Vec3 a = c[(k + 1) % 3] - c[k], b = c[(k + 2) % 3] - c[k];
+    const Vec3 n = a.cross(b);
+    return std::array<double, 3>{n.norm(), std::atan2(n.norm(), a.dot(b)), a.squaredNorm() + b.squaredNorm() + (a - b).squaredNorm()};
+  };
+  // −1: f first, +1: g first, 0: tied up to rounding.
+  const auto compare_invariants = [&](int f, int g) {
+    const auto x = invariants(f), y = invariants(g);
+    for (int i = 0; i < 3; ++i) {
+      const double tol = 1e-9 * std::max(std::abs(x[i]), std::abs(y[i]));
+      if (x[i] > y[i] + tol) return -1;
+      if (y[i] > x[i] + tol) return 1;
+    }
+    return 0;
+  };
   const auto less_key = [&](const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
-    const double aa = area2(a), ab = area2(b);
-    if (aa != ab) return aa > ab;
     for (int k = 0; k < 3; ++k) {
       if (lex_less(a[k], b[k])) return true;
       if (lex_less(b[k], a[k])) return false;
@@ -228,8 +246,10 @@ SurfacePoint vertex_point(const Mesh& m, const Topology& t, int v) {
   p.face = t.vf[t.vf_offset[v]];
   std::array<Vec3, 3> best = key(p.face);
   for (int i = t.vf_offset[v] + 1; i < t.vf_offset[v + 1]; ++i) {
-    const std::array<Vec3, 3> k = key(t.vf[i]);
-    if (less_key(k, best)) { best = k; p.face = t.vf[i]; }
+    const int f = t.vf[i];
+    const int c = compare_invariants(f, p.face);
+    const std::array<Vec3, 3> k = key(f);
+    if (c < 0 || (c == 0 && less_key(k, best))) { best = k; p.face = f; }
   }
   p.barycentric.setZero();
   for (int k = 0; k < 3; ++k)

@@ -7,6 +7,7 @@
 #include "mesh/random.hpp"
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "../common/reorder.hpp"
 
@@ -233,6 +234,39 @@ TEST(GeodesicInvariance, VertexPointFaceIsIndexFree) {
     differ += face_of[b.face] != a.face || geo::position(m, a) != geo::position(r.mesh, b);
   }
   EXPECT_EQ(differ, 0);
+}
+
+// ... and after a similarity (rotation, scale, translation; same vertex and face order) as well: the face is
+// the incident one of largest area, which a similarity keeps, not the lexicographically smallest by position,
+// which a rotation reorders (a virtual seed then sat in another face and a partition circle grew one step more).
+TEST(GeodesicInvariance, VertexPointFaceSurvivesASimilarity) {
+  if (!std::filesystem::exists(shared("spot.obj"))) GTEST_SKIP() << "no " << shared("spot.obj");
+  const Mesh m = load_mesh(shared("spot.obj")).mesh;
+  const Topology t = Topology::build(m);
+  Mesh moved = m;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  for (Vec3& p : moved.V) p = 1.7 * (R * p) + Vec3(3, -2, 5);
+  const Topology t2 = Topology::build(moved);
+  int differ = 0, lexicographic_would_differ = 0;
+  for (int v = 0; v < static_cast<int>(m.nv()); ++v) {
+    differ += geo::vertex_point(m, t, v).face != geo::vertex_point(moved, t2, v).face;
+    // The former rule, for contrast: the incident face whose sorted corners are lexicographically smallest.
+    const auto lex_face = [&](const Mesh& x) {
+      int best = -1;
+      std::array<Vec3, 3> bk{};
+      for (int i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
+        const int f = t.vf[i];
+        std::array<Vec3, 3> c{x.V[x.F[f][0]], x.V[x.F[f][1]], x.V[x.F[f][2]]};
+        const auto lt = [](const Vec3& a, const Vec3& b) { return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3); };
+        std::sort(c.begin(), c.end(), lt);
+        if (best < 0 || std::lexicographical_compare(c.begin(), c.end(), bk.begin(), bk.end(), lt)) { best = f; bk = c; }
+      }
+      return best;
+    };
+    lexicographic_would_differ += lex_face(m) != lex_face(moved);
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(lexicographic_would_differ, static_cast<int>(m.nv()) / 10);  // the bug this guards against
 }
 
 TEST(GeodesicCoverage, VirtualSeedsCoverBunnyWithHoles) {
