@@ -10,22 +10,15 @@ namespace umbi::watermark {
 
 namespace {
 
-// Height of every lattice point over the frame's plane, in rotated lattice order (perm: rotate_lattice).
-Eigen::VectorXd heights(const std::vector<Vec3>& V, const std::vector<int>& perm, const spectral::PatchFrame& f) {
-  Eigen::VectorXd h(static_cast<Eigen::Index>(V.size()));
-  const Vec3 z = f.axes.row(2).transpose();
-  for (std::size_t v = 0; v < V.size(); ++v) h[static_cast<Eigen::Index>(v)] = z.dot(V[perm[v]] - f.origin);
-  return h;
-}
-// The same over a reference lattice R (patch order) instead of the frame's plane (HeightOptions: residual).
+// Height of every lattice point over the frame's plane, or (R given, patch order) over its point of the reference
+// lattice along the frame's normal, in rotated lattice order (perm: rotate_lattice).
 Eigen::VectorXd heights(const std::vector<Vec3>& V, const std::vector<Vec3>* R, const std::vector<int>& perm, const spectral::PatchFrame& f) {
-  if (!R) return heights(V, perm, f);
-  if (R->size() != V.size())
+  if (R && R->size() != V.size())
     throw std::invalid_argument("height triplets: reference lattice has " + std::to_string(R->size()) + " points, the patch " +
                                 std::to_string(V.size()));
   Eigen::VectorXd h(static_cast<Eigen::Index>(V.size()));
   const Vec3 z = f.axes.row(2).transpose();
-  for (std::size_t v = 0; v < V.size(); ++v) h[static_cast<Eigen::Index>(v)] = z.dot(V[perm[v]] - (*R)[perm[v]]);
+  for (std::size_t v = 0; v < V.size(); ++v) h[static_cast<Eigen::Index>(v)] = z.dot(V[perm[v]] - (R ? (*R)[perm[v]] : f.origin));
   return h;
 }
 
@@ -144,7 +137,7 @@ int canonical_rotation(const spectral::SpectralBasis& b, const Mesh& patch, int 
   int best = 0;
   double best_score = 0;
   for (int r = 0; r < 3; ++r) {
-    const Eigen::VectorXd h = heights(patch.V, spectral::rotate_lattice(b.level, r), f);
+    const Eigen::VectorXd h = heights(patch.V, nullptr, spectral::rotate_lattice(b.level, r), f);
     double score = 0;
     for (int i : pairs) score += b.analysis.row(i).dot(h);
     if (r == 0 || score > best_score) {
