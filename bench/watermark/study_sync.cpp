@@ -373,8 +373,8 @@ int main(int argc, char** argv) {
       const auto ref_m = watermark::reference_lattices(m0, s_m.partition, o), ref_a = watermark::reference_lattices(m1, s_m.partition, o);
       int fl = 0, tot = 0;
       for (std::size_t k = 0; k < ra_m.size(); ++k) {
-        const auto x = watermark::read_heights(*bb, ra_m[k].mesh, layout, o.mark, ref_m.empty() ? nullptr : &ref_m[k]),
-                   y = watermark::read_heights(*bb, ra_a[k].mesh, layout, o.mark, ref_a.empty() ? nullptr : &ref_a[k]);
+        const auto x = watermark::read_heights(*bb, ra_m[k].mesh, layout, o.mark, watermark::patch_reference(ref_m, k)),
+                   y = watermark::read_heights(*bb, ra_a[k].mesh, layout, o.mark, watermark::patch_reference(ref_a, k));
         for (std::size_t j = 0; j < x.bits.size(); ++j) fl += x.bits[j] != y.bits[j], ++tot;
       }
       std::printf("same partition and maps, heights re-sampled on the attacked mesh: flipped %d / %d\n", fl, tot);

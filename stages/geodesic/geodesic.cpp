@@ -219,16 +219,15 @@ SurfacePoint vertex_point(const Mesh& m, const Topology& t, int v) {
   // angle at v, the sum of its squared edge lengths. Congruent faces around a vertex (subdivided or regular
   // meshes) tie on area up to rounding, which a rotation changes; the angle at v usually tells them apart.
   const auto invariants = [&](int f) {
-    std::array<Vec3, 3> c{m.V[m.F[f][0]], m.V[m.F[f][1]], m.V[m.F[f][2]]};
     int k = 0;
     while (m.F[f][k] != v) ++k;
-    const Vec3 a = c[(k + 1) % 3] - c[k], b = c[(k + 2) % 3] - c[k];
-    const Vec3 n = a.cross(b);
-    return std::array<double, 3>{n.norm(), std::atan2(n.norm(), a.dot(b)), a.squaredNorm() + b.squaredNorm() + (a - b).squaredNorm()};
+    const Vec3& o = m.V[m.F[f][k]];
+    const Vec3 a = m.V[m.F[f][(k + 1) % 3]] - o, b = m.V[m.F[f][(k + 2) % 3]] - o;
+    const double n = a.cross(b).norm();
+    return std::array<double, 3>{n, std::atan2(n, a.dot(b)), a.squaredNorm() + b.squaredNorm() + (a - b).squaredNorm()};
   };
-  // −1: f first, +1: g first, 0: tied up to rounding.
-  const auto compare_invariants = [&](int f, int g) {
-    const auto x = invariants(f), y = invariants(g);
+  // −1: x first, +1: y first, 0: tied up to rounding.
+  const auto compare = [](const std::array<double, 3>& x, const std::array<double, 3>& y) {
     for (int i = 0; i < 3; ++i) {
       const double tol = 1e-9 * std::max(std::abs(x[i]), std::abs(y[i]));
       if (x[i] > y[i] + tol) return -1;
@@ -244,12 +243,15 @@ SurfacePoint vertex_point(const Mesh& m, const Topology& t, int v) {
     return false;
   };
   p.face = t.vf[t.vf_offset[v]];
+  std::array<double, 3> best_inv = invariants(p.face);
   std::array<Vec3, 3> best = key(p.face);
   for (int i = t.vf_offset[v] + 1; i < t.vf_offset[v + 1]; ++i) {
     const int f = t.vf[i];
-    const int c = compare_invariants(f, p.face);
+    const std::array<double, 3> inv = invariants(f);
+    const int c = compare(inv, best_inv);
+    if (c > 0) continue;
     const std::array<Vec3, 3> k = key(f);
-    if (c < 0 || (c == 0 && less_key(k, best))) { best = k; p.face = f; }
+    if (c < 0 || less_key(k, best)) { best = k; best_inv = inv; p.face = f; }
   }
   p.barycentric.setZero();
   for (int k = 0; k < 3; ++k)

@@ -81,7 +81,8 @@ struct SurfacePoint {
 
 // The surface point at vertex v: the incident face of largest area (then largest angle at v, then largest sum
 // of squared edges, each up to rounding), remaining ties by the lexicographically smallest sorted corner
-// positions — index-free, and kept by a similarity unless faces tie on all three — with weight 1 on v. The distances do not depend on which incident face is chosen.
+// positions — index-free, and kept by a similarity unless faces tie on all three — with weight 1 on v. The
+// distances do not depend on which incident face is chosen.
 // Throws std::invalid_argument if v is out of range or isolated.
 SurfacePoint vertex_point(const Mesh& m, const Topology& t, int v);
 // Position b0·V0 + b1·V1 + b2·V2 (summed in an order fixed by the vertex positions, so invariant under

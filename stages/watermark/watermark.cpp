@@ -137,8 +137,8 @@ std::vector<std::uint8_t> default_payload(std::uint64_t key, int payload_bits) {
   return bits;
 }
 
-const std::vector<Vec3>* patch_reference(const Synchronized& s, std::size_t k) {
-  return k < s.reference.size() ? &s.reference[k] : nullptr;
+const std::vector<Vec3>* patch_reference(const std::vector<std::vector<Vec3>>& references, std::size_t k) {
+  return k < references.size() ? &references[k] : nullptr;
 }
 
 std::vector<remesh::RemeshedPatch> lattices(const Mesh& m, const partition::Partition& p, int level) {

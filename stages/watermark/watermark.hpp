@@ -201,8 +201,10 @@ struct Synchronized {
   // sampled on the faired copy of m, the reference the heights are read from; empty otherwise.
   std::vector<std::vector<Vec3>> reference;
 };
-// The reference lattice of patch k of s (Synchronized::reference), nullptr when heights are read from the plane.
-const std::vector<Vec3>* patch_reference(const Synchronized& s, std::size_t k);
+// The reference lattice of patch k of s (Synchronized::reference), or of a reference_lattices() result;
+// nullptr when heights are read from the plane (no references).
+const std::vector<Vec3>* patch_reference(const std::vector<std::vector<Vec3>>& references, std::size_t k);
+inline const std::vector<Vec3>* patch_reference(const Synchronized& s, std::size_t k) { return patch_reference(s.reference, k); }
 Synchronized synchronize(const Mesh& m, const Topology& t, std::vector<umbilics::Umbilic> seeds,
                          const WatermarkOptions& o);
 // The lattices of a partition's patches sampled on m — the mesh it was built for, or the same connectivity with

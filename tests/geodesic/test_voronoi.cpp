@@ -237,8 +237,8 @@ TEST(GeodesicInvariance, VertexPointFaceIsIndexFree) {
 }
 
 // ... and after a similarity (rotation, scale, translation; same vertex and face order) as well: the face is
-// the incident one of largest area, which a similarity keeps, not the lexicographically smallest by position,
-// which a rotation reorders (a virtual seed then sat in another face and a partition circle grew one step more).
+// chosen by similarity invariants (area, angle at the vertex, edge lengths), not as the lexicographically
+// smallest by position, which a rotation reorders (a virtual seed then sat in another face and a partition circle grew one step more).
 TEST(GeodesicInvariance, VertexPointFaceSurvivesASimilarity) {
   if (!std::filesystem::exists(shared("spot.obj"))) GTEST_SKIP() << "no " << shared("spot.obj");
   const Mesh m = load_mesh(shared("spot.obj")).mesh;

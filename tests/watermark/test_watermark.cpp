@@ -249,7 +249,7 @@ TEST_F(BlindRoundTrip, TransferIterationsBringTheMeshCloserToTheMarkedLattices) 
     const auto lattices = watermark::lattices(moved, s.partition, o.level);
     const auto references = watermark::reference_lattices(moved, s.partition, o);
     for (std::size_t k = 0; k < lattices.size(); ++k) {
-      const auto h = watermark::read_heights(*basis, lattices[k].mesh, layout, o.mark, references.empty() ? nullptr : &references[k]);
+      const auto h = watermark::read_heights(*basis, lattices[k].mesh, layout, o.mark, watermark::patch_reference(references, k));
       for (std::size_t j = 0; j < h.bits.size(); ++j, ++n) {
         r.wrong += h.bits[j] != (*payload_)[layout.bit_of[j]];
         r.depth += std::abs(h.soft[j]);
