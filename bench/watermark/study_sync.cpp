@@ -336,7 +336,7 @@ int main(int argc, char** argv) {
       std::sort(q.begin(), q.end());
       idx[{q}] = static_cast<int>(k);
     }
-    int flips = 0, total = 0, rot_changed = 0, matched = 0, wrong_m = 0;
+    int flips = 0, total = 0, rot_changed = 0, matched = 0, wrong_m = 0, recount = 0, recount_flips = 0;
     for (std::size_t k = 0; k < s_m.patches.size(); ++k) {
       auto q = s_m.partition.patches[k].seeds;
       std::sort(q.begin(), q.end());
@@ -354,6 +354,10 @@ int main(int argc, char** argv) {
       int f = 0;
       for (std::size_t j = 0; j < ra.bits.size(); ++j) {
         f += ra.bits[j] != rb.bits[j];
+        if (ra.cells[j] != rb.cells[j]) {
+          ++recount;
+          recount_flips += ra.bits[j] != rb.bits[j];
+        }
         wrong_m += ra.bits[j] != payload[layout.bit_of[j]];
       }
       flips += f;
@@ -363,7 +367,8 @@ int main(int argc, char** argv) {
                     100 * std::sqrt(lat / A.nv()) / diag, f, ra.bits.size());
     }
     std::printf("same seeds, marked vs attacked lattices: %d patches matched, rotation changed on %d; triplets wrong on the "
-                "marked lattices %d / %d, flipped by the attack %d / %d\n", matched, rot_changed, wrong_m, total, flips, total);
+                "marked lattices %d / %d, flipped by the attack %d / %d; cell count changed on %d of them, %d flipped\n", matched, rot_changed,
+                wrong_m, total, flips, total, recount, recount_flips);
     // The same partition and maps as on the marked mesh, only the heights re-sampled on the attacked surface (same
     // connectivity: the lattice points keep their faces and barycentric coordinates): what the attack does to
     // the coefficients without moving the lattice.

@@ -36,6 +36,8 @@ std::vector<ParamSpec> umbilic_params(const umbilics::UmbilicsOptions& d) {
        "smallest scale that votes in the multi-scale score, % of the diagonal", 0.0, 100.0, {}},
       {"umbilics.rank_by_score", Kind::boolean, d.select.rank_by_score,
        "non-maximum suppression order: score then |H| (true) or |H| only (false, the chapter's literal rule)", {}, {}, {}},
+      {"umbilics.track_down", Kind::boolean, d.select.track_down,
+       "move each selected point down the candidate scales to the finest one that still shows it (false: keep the NMS winner's scale)", {}, {}, {}},
       {"umbilics.max_selected", Kind::integer, static_cast<long long>(d.select.max_selected),
        "cap on the number of selected umbilics, first in NMS order (0 = none)", 0.0, 1e6, {}},
       {"umbilics.refine_edges", Kind::number, d.select.refine_edges,
@@ -69,6 +71,7 @@ umbilics::SelectOptions select_options(const engine::ParamSet& p) {
   o.vote_min_percent = p.number("umbilics.vote_min");
   o.rank_by_score = p.boolean("umbilics.rank_by_score");
   o.max_selected = static_cast<int>(p.integer("umbilics.max_selected"));
+  o.track_down = p.boolean("umbilics.track_down");
   return o;
 }
 

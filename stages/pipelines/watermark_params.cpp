@@ -24,6 +24,8 @@ std::vector<ParamSpec> watermark_params() {
        "floor of the cell width, times the band's rms coefficient: each triplet uses the largest power of two of cells (2..cells) that wide (0: always `cells`)", 0.0, 10.0, {}},
       {"watermark.target_agreement", Kind::number, d.target_agreement,
        "embedding rounds go on until the blind detector reads the payload with this mean patch agreement (0: first exact reading)", 0.0, 1.0, {}},
+      {"watermark.max_mrms", Kind::number, d.max_mrms_percent,
+       "distortion budget (MRMS, % of the diagonal) of the rounds that only raise the agreement (watermark.target_agreement; 0: none)", 0.0, 100.0, {}},
       {"watermark.strength", Kind::number, d.mark.strength,
        "margin: the median is moved at least strength half-cells inside its cell (1 = the cell's centre)", 1e-6, 1.0, {}},
       {"watermark.corner_guard", Kind::number, d.mark.corner_guard,
@@ -80,6 +82,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.mark.strength = p.number("watermark.strength");
   o.mark.step = p.number("watermark.step");
   o.target_agreement = p.number("watermark.target_agreement");
+  o.max_mrms_percent = p.number("watermark.max_mrms");
   o.mark.corner_guard = p.number("watermark.corner_guard");
   o.mark.edge_guard = p.number("watermark.edge_guard");
   o.transfer = p.string("watermark.transfer") == "interpolate" ? watermark::Transfer::kInterpolate : watermark::Transfer::kLeastSquares;

@@ -146,6 +146,7 @@ std::vector<Vec3> embed(const SpectralBasis& b, const Mesh& patch, const std::ve
 struct TripletReading {
   std::vector<std::uint8_t> bits;
   std::vector<double> soft;
+  std::vector<int> cells;  // per triplet, the cells its median was read in (height triplets; empty otherwise)
 };
 TripletReading read(const SpectralBasis& b, const Mesh& patch, const BitLayout& layout, int rotation = 0);
 

@@ -158,6 +158,7 @@ spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Me
   spectral::TripletReading r;
   r.bits.resize(T);
   r.soft.resize(T);
+  r.cells.resize(T);
   const double delta = band_step(C, o);
   for (int j = 0; j < T; ++j) {
     const Triplet t = sort_triplet(C, 3 * j);
@@ -165,6 +166,7 @@ spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Me
     const CellReading c = read_cell(mc.x, mc.cells);
     r.bits[j] = c.bit;
     r.soft[j] = c.soft;
+    r.cells[j] = mc.cells;
   }
   return r;
 }

@@ -154,6 +154,11 @@ struct WatermarkOptions {
   // (0: at the first exact reading). Agreement is the margin an attack has to eat: a state read exactly with
   // agreement 0.4 (a third of the triplets wrong) falls to the first small perturbation.
   double target_agreement = 0.0;
+  // Distortion budget of those extra rounds (% of the diagonal, MRMS against the input; 0 = none): once the
+  // payload is read, a round whose marked mesh exceeds it ends the rounds, and such a state is kept only if it
+  // reads fewer wrong bits than every state within the budget (never for its agreement alone). The rounds to
+  // the first exact reading are not limited: reading the payload comes before the aim.
+  double max_mrms_percent = 0.05;
   // Least squares: at the embedder's own uv 10 % of the triplets are read wrong on Head, against 16 % with
   // the interpolation (the mesh is not much finer than the lattice: 312 vertices a patch for 561 points).
   Transfer transfer = Transfer::kLeastSquares;

@@ -9,11 +9,11 @@
 
 #include <gtest/gtest.h>
 
-#include <numbers>
-
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
+#include <set>
 
 using namespace umbi;
 using namespace umbi::watermark;
@@ -130,6 +130,12 @@ TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
   for (std::size_t j = 0; j < r.bits.size(); ++j) wrong += r.bits[j] != payload[layout.bit_of[j]];
   EXPECT_LE(wrong, 1) << "of " << r.bits.size() << " triplets";
   EXPECT_EQ(spectral::vote(r, layout, bits).bits, payload);
+  // The cell count each triplet was read in (study_sync counts the flips where an attack changed it): a power
+  // of two in [2, cells], and the floor (step) gives triplets of different ranges different counts.
+  ASSERT_EQ(r.cells.size(), r.bits.size());
+  std::set<int> counts(r.cells.begin(), r.cells.end());
+  for (int c : counts) EXPECT_TRUE(c >= 2 && c <= o.cells && (c & (c - 1)) == 0) << c;
+  EXPECT_GE(counts.size(), 2u);
   const auto w = guard_window(5, o.corner_guard, o.edge_guard);
   double moved = 0;
   for (std::size_t v = 0; v < patch.nv(); ++v) {

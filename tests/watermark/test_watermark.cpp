@@ -191,6 +191,28 @@ TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndTheBlindDetectorReadsThePayload) 
   EXPECT_EQ(d.bits, *payload_);
 }
 
+// The rounds that only raise the agreement (target_agreement) stop at the distortion budget: with a budget no
+// marked state meets, the embedding is the one that stops at the first exact reading, bit for bit; without a
+// budget the same unreachable target runs every round allowed (so it is the budget that stopped it).
+TEST_F(BlindRoundTrip, AgreementRoundsStopAtTheDistortionBudget) {
+  watermark::WatermarkOptions first = *options_;
+  first.target_agreement = 0;
+  const watermark::Embedding e0 = options_->target_agreement == 0 ? *marked_ : watermark::embed(*original_, key_, *payload_, first);
+  ASSERT_EQ(e0.check.ber, 0.0);
+  watermark::WatermarkOptions o = first;
+  o.target_agreement = 0.999;
+  o.max_mrms_percent = 1e-6;
+  const auto eb = watermark::embed(*original_, key_, *payload_, o);
+  EXPECT_EQ(eb.rounds, e0.rounds);
+  EXPECT_EQ(eb.round_ber, e0.round_ber);
+  EXPECT_EQ(eb.mesh.V, e0.mesh.V);
+  o.max_mrms_percent = 0;
+  o.rounds = e0.rounds + 2;
+  const auto ef = watermark::embed(*original_, key_, *payload_, o);
+  EXPECT_EQ(ef.round_ber.size(), static_cast<std::size_t>(o.rounds + 1));
+  EXPECT_EQ(ef.check.ber, 0.0);  // the best-read state is still one that reads the payload
+}
+
 // The reading the embedder's rounds stop on is the blind detector's, bit for bit: detect() on the returned mesh
 // (its own canonical order, seeds on the smoothed copy in that copy's canonical order) gives the same bits,
 // votes and agreement, so "embedded, BER 0" cannot be followed by a detector that reads otherwise.
