@@ -62,7 +62,8 @@ struct HeightOptions {
   // relief's, several times smaller than the shape's over a plane, and this floor makes marks that small (MRMS
   // 0.002 % on Head): 0.2, the default since session 11, measured over three keys (configs/sweep_keys.yaml,
   // README "Session 11"): 0.1 / 0.15 / 0.2 recover 13 / 17 / 28 of the 36 attacked cells, at mean MRMS up to
-  // 0.014 / 0.023 / 0.029 %. Over the plane (residual_fairing 0) use 0.05, the value measured above.
+  // 0.014 / 0.023 / 0.029 %; 0.3 recovers 17 and 0.4 15 there, and over keys k4–k6 0.2 and 0.3 recover 18 each
+  // (session 12). Over the plane (residual_fairing 0) use 0.05, the value measured above.
   double step = 0.2;
   // Margin, as a fraction of half a cell: the median is moved (if needed) to at least this far inside its
   // cell from the cell's borders. (0, 1]; 1 = the cell's centre.

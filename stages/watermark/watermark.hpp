@@ -104,7 +104,7 @@ struct WatermarkOptions {
   // the detector's copy of the marked mesh is nearly the embedder's. Measured over three keys
   // (configs/sweep_keys.yaml, Bunny / Horse / Head × noise 0.02 %, smoothing 2, decimation 5 %, cropping 1 %;
   // README "Session 11"): 10 with HeightOptions::step 0.2 recovers 28 of the 36 attacked cells (Bunny 10,
-  // Horse 9, Head 9) against 17 over the plane, at mean MRMS 0.025 / 0.017 / 0.029 % of the diagonal instead
+  // Horse 9, Head 9) against 17 over the plane (on the keys k1–k3 it was chosen on; on k4–k6 18 against 14), at mean MRMS 0.025 / 0.017 / 0.029 % of the diagonal instead
   // of 0.018 / 0.012 / 0.024 %, and decimation 5 % on 5 of its 9 cells (none before); it reads all 18 closed
   // meshes with 30 rounds (elephant after 23). 0 = over the plane (the default until session 11).
   FairingOptions residual_fairing = [] {
@@ -151,9 +151,14 @@ struct WatermarkOptions {
   // after 23 rounds (MRMS 0.053 %), every other closed mesh in 1–19.
   int rounds = 30;
   // The rounds stop once the blind detector reads the payload and its mean patch agreement reaches this
-  // (0: at the first exact reading). Agreement is the margin an attack has to eat: a state read exactly with
-  // agreement 0.4 (a third of the triplets wrong) falls to the first small perturbation.
-  double target_agreement = 0.0;
+  // (0: at the first exact reading), or at the distortion budget below. Agreement is the margin an attack has
+  // to eat: a state read exactly with agreement 0.13 (bunny00, key k4, at the first exact reading) is read by a
+  // handful of patches and falls to the first small perturbation. 0.45 since session 12, measured over six
+  // keys (configs/sweep_keys.yaml, Bunny / Horse / Head × noise 0.02 %, smoothing 2, decimation 5 %, cropping
+  // 1 %; README "Session 12"): 53 of the 72 attacked cells against 46 at 0 (28 / 25 on keys k1–k3 / k4–k6
+  // against 28 / 18), mean BER 0.055 against 0.079, every unattacked MRMS ≤ 0.048 % with the budget; the price
+  // is embedding time (bunny00: up to 4 rounds).
+  double target_agreement = 0.45;
   // Distortion budget of those extra rounds (% of the diagonal, MRMS against the input; 0 = none): once the
   // payload is read, a round whose marked mesh exceeds it ends the rounds, and such a state is kept only if it
   // reads fewer wrong bits than every state within the budget (never for its agreement alone). The rounds to
