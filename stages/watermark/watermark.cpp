@@ -527,8 +527,10 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     const Detection d = read_payload(c.mesh, s, key, o, &payload);
     e.round_ber.push_back(d.ber);
     e.round_agreement.push_back(d.agreement);
-    // Rounds that only raise the agreement (target_agreement) stop at the distortion budget.
-    const bool over_budget = round > 0 && d.recovered && o.target_agreement > 0 && o.max_mrms_percent > 0 &&
+    // Rounds after the first exact reading only raise the agreement (target_agreement): they stop at the
+    // distortion budget, whether or not this one reads the payload.
+    const bool read_before = best_ber == 0 || (round > 0 && d.recovered);
+    const bool over_budget = round > 0 && read_before && o.target_agreement > 0 && o.max_mrms_percent > 0 &&
                              metrics::surface_distance(input, cur).rms_diag > o.max_mrms_percent;
     if (round > 0 && (d.ber < best_ber || (d.ber == best_ber && d.agreement > best_agreement && !over_budget))) {
       best_ber = d.ber;
@@ -538,7 +540,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
       e.rounds = round;
     }
     // Stop once the blind detector reads the payload from a marked mesh (with the agreement asked for).
-    if ((round > 0 && d.recovered && (d.agreement >= o.target_agreement || over_budget)) || round == o.rounds) {
+    if ((round > 0 && d.recovered && d.agreement >= o.target_agreement) || over_budget || round == o.rounds) {
       cur.V = best_V;
       break;
     }
