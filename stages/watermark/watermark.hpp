@@ -104,8 +104,9 @@ struct WatermarkOptions {
   // the detector's copy of the marked mesh is nearly the embedder's. Measured over three keys
   // (configs/sweep_keys.yaml, Bunny / Horse / Head × noise 0.02 %, smoothing 2, decimation 5 %, cropping 1 %;
   // README "Session 11"): 10 with HeightOptions::step 0.2 recovers 28 of the 36 attacked cells (Bunny 10,
-  // Horse 9, Head 9) against 17 over the plane (on the keys k1–k3 it was chosen on; on k4–k6 18 against 14), at mean MRMS 0.025 / 0.017 / 0.029 % of the diagonal instead
-  // of 0.018 / 0.012 / 0.024 %, and decimation 5 % on 5 of its 9 cells (none before); it reads all 18 closed
+  // Horse 9, Head 9) against 17 over the plane (on the keys k1–k3 it was chosen on; on k4–k6 18 against 14),
+  // at mean MRMS 0.025 / 0.017 / 0.029 % of the diagonal instead of 0.018 / 0.012 / 0.024 %, and decimation
+  // 5 % on 5 of its 9 cells (none before); it reads all 18 closed
   // meshes with 30 rounds (elephant after 23). 0 = over the plane (the default until session 11).
   FairingOptions residual_fairing = [] {
     FairingOptions f;
