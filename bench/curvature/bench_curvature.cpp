@@ -1,13 +1,17 @@
 // All 15 scales of eq. 8.4 on bunny00 (37.7k vertices): fast MultiScaleEstimator (one hierarchy, reused by
 // every scale) against the naive per-scale reference, in one process, with the maximum relative difference.
 //
-//   bench_curvature [mesh.off] [--naive-vertices N | --naive-full]
+//   bench_curvature [mesh.off] [--naive-vertices N | --naive-full] [--spacing S]
 //
 // The naive method takes minutes on the whole mesh, so by default it is timed on N = 2000 evenly strided
 // vertices at each scale and its per-vertex time extrapolated linearly to all vertices (the per-scale setup is
 // counted once; the per-vertex cost depends on the local density only, which striding samples evenly);
 // --naive-full runs it on all. Times are wall-clock; process CPU time is printed too because the machine is
 // shared (a loaded machine inflates wall time for both methods alike).
+//
+// Then the band-limited evaluation (SamplingOptions, spacing 1/8 of the radius unless --spacing S) against the exact fast one on every vertex: time per scale, the relative tensor difference (median,
+// max) and the principal-direction angle where the scale is anisotropic enough for a direction to mean
+// anything.
 #include "curvature/curvature.hpp"
 #include "mesh/io.hpp"
 #include "naive_curvature.hpp"
@@ -41,10 +45,12 @@ int main(int argc, char** argv) {
   std::string path = default_mesh();
   int naive_n = 2000;
   bool full = false;
+  cv::SamplingOptions so{.spacing = 0.125};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--naive-full") full = true;
     else if (a == "--naive-vertices" && i + 1 < argc) naive_n = std::atoi(argv[++i]);
+    else if (a == "--spacing" && i + 1 < argc) so.spacing = std::atof(argv[++i]);
     else path = a;
   }
   const Mesh m = load_mesh(path).mesh;
@@ -110,5 +116,40 @@ int main(int argc, char** argv) {
               full ? "" : (" (extrapolated linearly from " + std::to_string(subset.size()) + " strided vertices per scale)").c_str());
   std::printf("speed-up %.1fx wall, %.1fx CPU; max relative difference: tensor %.2e, curvatures %.2e, |B| %.2e (%s 1e-9)\n",
               naive_total / fast_total, naive_cpu / fast_cpu, worst_T, worst_k, worst_a, std::max({worst_T, worst_k, worst_a}) <= 1e-9 ? "within" : "EXCEEDS");
+
+  // Band-limited evaluation (SamplingOptions, the umbilics stage's default) against the exact fast one, all
+  // vertices: relative tensor error and, where the scale is anisotropic enough for a direction to mean anything
+  // ((κmax − κmin) > 10 % of max |κ|), the angle between the principal directions.
+  std::printf("\nband-limited (spacing %.3g of the radius, from %.3g vertices per sample) against exact, all vertices:\n", so.spacing,
+              so.min_vertices);
+  std::printf("%9s %12s %12s %10s %12s %12s %12s %12s\n", "scale %", "exact s", "sampled s", "ratio", "med rel T", "max rel T",
+              "med dir deg", "p99 dir deg");
+  double ex_total = 0, sa_total = 0;
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    const double s0 = now();
+    const cv::CurvatureField sf = est.at_radius(radii[i], so);
+    const double ts = now() - s0;
+    ex_total += t_fast[i];
+    sa_total += ts;
+    std::vector<double> rel, ang;
+    for (std::size_t v = 0; v < m.nv(); ++v) {
+      const cv::CurvatureField& ef = fast[i];
+      if (!(ef.area[v] > 0)) continue;
+      const double nT = ef.tensor[v].norm();
+      if (nT > 0) rel.push_back((sf.tensor[v] - ef.tensor[v]).norm() / nT);
+      const double ks = std::max(std::abs(ef.kmin[v]), std::abs(ef.kmax[v]));
+      if (ks > 0 && ef.kmax[v] - ef.kmin[v] > 0.1 * ks)
+        ang.push_back(std::acos(std::min(1.0, std::abs(sf.dmax[v].dot(ef.dmax[v])))) * 180 / 3.14159265358979323846);
+    }
+    const auto pct = [](std::vector<double> x, double p) {
+      if (x.empty()) return 0.0;
+      const std::size_t k = std::min(x.size() - 1, static_cast<std::size_t>(p * static_cast<double>(x.size())));
+      std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(k), x.end());
+      return x[k];
+    };
+    std::printf("%9.3f %12.3f %12.3f %10.1f %12.2e %12.2e %12.3f %12.3f\n", opt.scales_percent[i], t_fast[i], ts, t_fast[i] / ts,
+                pct(rel, 0.5), pct(rel, 1.0), pct(ang, 0.5), pct(ang, 0.99));
+  }
+  std::printf("all scales: exact %.3f s, band-limited %.3f s (%.1fx)\n", ex_total, sa_total, ex_total / sa_total);
   return std::max({worst_T, worst_k, worst_a}) <= 1e-9 ? 0 : 1;
 }

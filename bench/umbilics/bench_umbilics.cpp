@@ -124,7 +124,7 @@ void ellipsoid_scales(const Vec3& axes, int nv, bool jitter, double noise) {
   std::vector<um::ScaleUmbilics> all;
   for (double pct : opt.curvature.scales_percent) {
     const double t0 = now();
-    curvature::CurvatureField f = est.at_radius(pct / 100 * diag);
+    curvature::CurvatureField f = est.at_radius(pct / 100 * diag, opt.curvature.sampling);
     const double t1 = now();
     if (opt.filter.steps > 0) f = curvature::filter(m, t, f, opt.filter);
     const double t2 = now();
@@ -173,7 +173,7 @@ void mesh_table(const std::string& path) {
   for (std::size_t s = 0; s < r.scales.size(); ++s) {
     const um::ScaleUmbilics& x = r.scales[s];
     const double a0 = now();
-    curvature::CurvatureField f = est.at_radius(x.radius_percent / 100 * est.diagonal());
+    curvature::CurvatureField f = est.at_radius(x.radius_percent / 100 * est.diagonal(), opt.curvature.sampling);
     const double a1 = now();
     if (opt.filter.steps > 0) f = curvature::filter(m, t, f, opt.filter);
     const double a2 = now();

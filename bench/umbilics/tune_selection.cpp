@@ -1,6 +1,6 @@
 // Selection tuning driver (Fig 8.14 repeatability under moderate attacks), beside bench_umbilics.
 //
-//   tune_selection [--cache DIR] [--mesh FILE]... [--variants all|default]
+//   tune_selection [--cache DIR] [--mesh FILE]... [--variants all|default] [--sample-spacing S]
 //
 // For each mesh (default: bunny00, horse, max-planck-remesh10k) and each attack of a fixed moderate set, the
 // per-scale detection (15 scales → filter → detect) is computed once with the default UmbilicsOptions and cached
@@ -102,6 +102,8 @@ struct Prepared {
 // --fair W: every mesh (original and attacked) is faired (mesh/fairing.hpp, wavelength W % of the diagonal)
 // before the detection, as UmbilicsOptions::fairing does.
 double g_fair = 0;
+// --sample-spacing S: curvature::SamplingOptions::spacing of the estimation (0 = exact at every vertex).
+double g_spacing = curvature::SamplingOptions{}.spacing;
 
 Prepared prepare(const std::string& cache, const std::string& label, Mesh m) {
   if (g_fair > 0) {
@@ -113,7 +115,9 @@ Prepared prepare(const std::string& cache, const std::string& label, Mesh m) {
   const std::string path = cache + "/" + label + ".bin";
   if (load(path, p.scales)) return p;
   const double t0 = bench::now();
-  um::UmbilicsResult r = um::detect_robust_umbilics(p.mesh, {});
+  um::UmbilicsOptions uo;
+  uo.curvature.sampling.spacing = g_spacing;
+  um::UmbilicsResult r = um::detect_robust_umbilics(p.mesh, uo);
   std::fprintf(stderr, "  computed %s (%zu vertices) in %.1f s\n", label.c_str(), p.mesh.nv(), bench::now() - t0);
   p.scales = std::move(r.scales);
   save(path, p.scales);
@@ -225,12 +229,13 @@ int main(int argc, char** argv) {
     if (a == "--cache" && i + 1 < argc) cache = argv[++i];
     else if (a == "--mesh" && i + 1 < argc) meshes.push_back(argv[++i]);
     else if (a == "--fair" && i + 1 < argc) g_fair = std::atof(argv[++i]);
+    else if (a == "--sample-spacing" && i + 1 < argc) g_spacing = std::atof(argv[++i]);
     else if (a == "--profile" && i + 1 < argc) {
       profile(argv[++i]);
       return 0;
     }
     else {
-      std::fprintf(stderr, "usage: tune_selection [--cache DIR] [--mesh FILE]...\n");
+      std::fprintf(stderr, "usage: tune_selection [--cache DIR] [--mesh FILE]... [--fair W] [--sample-spacing S]\n");
       return 2;
     }
   }

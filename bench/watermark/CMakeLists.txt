@@ -5,3 +5,6 @@ target_include_directories(bench_watermark PRIVATE ${CMAKE_SOURCE_DIR})
 # and the relative change of each band's height coefficients.
 umbi_add_bench(study_sync SOURCES study_sync.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
 target_include_directories(study_sync PRIVATE ${CMAKE_SOURCE_DIR})
+# Per-patch re-alignment of the detector's lattices by a payload-blind criterion (mean |soft|).
+umbi_add_bench(study_align SOURCES study_align.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
+target_include_directories(study_align PRIVATE ${CMAKE_SOURCE_DIR})

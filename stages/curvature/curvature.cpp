@@ -58,6 +58,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace umbi::curvature {
 
@@ -494,8 +495,12 @@ struct MultiScaleEstimator::Impl {
   std::vector<double> lvx, lvy, lvz;
   std::vector<std::array<std::uint8_t, 3>> tri_local;
   double diag = 0;
+  double vertex_area = 0;  // surface area per referenced vertex (SamplingOptions: vertices per sample)
 
   void build_hierarchy(std::vector<TriCorners>& tc, std::vector<TriData>& td, std::vector<std::array<int, 3>>& tv);
+  // eq. 8.4 exactly at the vertices `order` (clusters of kClusterSize consecutive entries share one traversal):
+  // writes their out.tensor and out.area, nothing else.
+  void evaluate(const std::vector<int>& order, double radius, CurvatureField& out) const;
 };
 
 void MultiScaleEstimator::Impl::build_hierarchy(std::vector<TriCorners>& tc, std::vector<TriData>& td,
@@ -639,6 +644,7 @@ MultiScaleEstimator::MultiScaleEstimator(const Mesh& m, const Topology& t) : imp
     {
       for (std::size_t v = 0; v < m.nv(); ++v)
         if (I.referenced[v]) I.order.push_back(static_cast<int>(v));
+      I.vertex_area = surface_area(m) / static_cast<double>(std::max<std::size_t>(1, I.order.size()));
       // Clusters: recursive median splits along the longest axis of each range's box, at multiples of
       // kClusterSize, so that every run of kClusterSize consecutive vertices is a compact cluster (the cluster
       // radius widens the band of leaves each of its vertices examines; runs of the Morton curve used before
@@ -705,17 +711,10 @@ MultiScaleEstimator::~MultiScaleEstimator() { delete impl_; }
 
 double MultiScaleEstimator::diagonal() const { return impl_->diag; }
 
-CurvatureField MultiScaleEstimator::at_radius(double radius) const {
-  if (!(radius > 0) || !std::isfinite(radius))
-    throw std::invalid_argument("curvature: radius " + std::to_string(radius) + " is not a positive number");
-  const Impl& I = *impl_;
-  const std::size_t nv = I.V.size();
-  CurvatureField out;
-  out.radius = radius;
-  out.tensor.assign(nv, Eigen::Matrix3d::Zero());
-  out.area.assign(nv, 0.0);
+void MultiScaleEstimator::Impl::evaluate(const std::vector<int>& order, double radius, CurvatureField& out) const {
+  const Impl& I = *this;
   const double r2 = radius * radius;
-  const std::size_t nvert = I.order.size();
+  const std::size_t nvert = order.size();
   const std::size_t nclusters = (nvert + kClusterSize - 1) / kClusterSize;
   // Clusters of kClusterSize consecutive vertices of `order` share one traversal of the hierarchy
   // (dual-tree): a node inside the balls of all of them (farthest point from the cluster centre + cluster
@@ -728,14 +727,14 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
     stack.reserve(128);
     for (std::size_t g = rg.begin(); g != rg.end(); ++g) {
       const std::size_t q0 = g * kClusterSize, q1 = std::min(nvert, q0 + kClusterSize);
-      Vec3 lo = I.V[I.order[q0]], hi = lo;
+      Vec3 lo = I.V[order[q0]], hi = lo;
       for (std::size_t q = q0 + 1; q < q1; ++q) {
-        lo = lo.cwiseMin(I.V[I.order[q]]);
-        hi = hi.cwiseMax(I.V[I.order[q]]);
+        lo = lo.cwiseMin(I.V[order[q]]);
+        hi = hi.cwiseMax(I.V[order[q]]);
       }
       const Vec3 cc = 0.5 * (lo + hi);
       double rc = 0;
-      for (std::size_t q = q0; q < q1; ++q) rc = std::max(rc, (I.V[I.order[q]] - cc).norm());
+      for (std::size_t q = q0; q < q1; ++q) rc = std::max(rc, (I.V[order[q]] - cc).norm());
       rc = rc * (1 + 1e-12) + 1e-15 * radius;  // conservative against rounding
       const double rout2 = (radius + rc) * (radius + rc);
       const double rin = radius - rc, rin2 = rin > 0 ? rin * rin : -1.0;
@@ -785,7 +784,7 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
       for (std::size_t j = 0; j < nq; ++j) {
         Tq[j] = Ts;
         Aq[j] = As;
-        Cq[j] = I.V[I.order[q0 + j]];
+        Cq[j] = I.V[order[q0 + j]];
       }
       // Structure-of-arrays copy of the cluster's vertices for the leaf test below; missing vertices of the
       // last cluster are put at infinity, where every box test says "outside" (no NaN arises: inf − x = inf).
@@ -912,7 +911,7 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
         }
       }
       for (std::size_t j = 0; j < nq; ++j) {
-        const int v = I.order[q0 + j];
+        const int v = order[q0 + j];
         const Sym& T = Tq[j];
         const double area = Aq[j];
         Eigen::Matrix3d M;
@@ -922,9 +921,146 @@ CurvatureField MultiScaleEstimator::at_radius(double radius) const {
       }
     }
   });
+}
+
+CurvatureField MultiScaleEstimator::at_radius(double radius) const { return at_radius(radius, SamplingOptions{}); }
+
+CurvatureField MultiScaleEstimator::at_radius(double radius, const SamplingOptions& so) const {
+  if (!(radius > 0) || !std::isfinite(radius))
+    throw std::invalid_argument("curvature: radius " + std::to_string(radius) + " is not a positive number");
+  if (!(so.spacing >= 0) || !std::isfinite(so.spacing) || !(so.min_vertices >= 1) || !std::isfinite(so.min_vertices))
+    throw std::invalid_argument("curvature: sampling spacing must be >= 0 and min_vertices >= 1");
+  const Impl& I = *impl_;
+  const std::size_t nv = I.V.size();
+  CurvatureField out;
+  out.radius = radius;
+  out.tensor.assign(nv, Eigen::Matrix3d::Zero());
+  out.area.assign(nv, 0.0);
+  const double h = so.spacing * radius;
+  // Vertices per sample: a patch of area h² (sample spacing ≈ h).
+  const double per_sample = I.vertex_area > 0 ? h * h / I.vertex_area : 0.0;
+  if (so.spacing <= 0 || per_sample < so.min_vertices || I.boxes.empty()) {
+    I.evaluate(I.order, radius, out);
+    analyse(out, I.nref);
+    return out;
+  }
+  // Samples: recursive median splits of the vertices (longest axis, ties by index: a function of the mesh) into
+  // groups of at most per_sample; each group's sample is its vertex nearest the group's centroid. Depth-first
+  // order keeps consecutive samples close, so runs of them make compact clusters for evaluate().
+  const std::size_t group = static_cast<std::size_t>(per_sample);
+  std::vector<int> ord = I.order, samples;
+  std::vector<char> is_sample(nv, 0);
+  std::vector<std::pair<std::size_t, std::size_t>> todo{{0, ord.size()}};
+  while (!todo.empty()) {
+    const auto [b, e] = todo.back();
+    todo.pop_back();
+    if (e - b <= group) {
+      std::sort(ord.begin() + b, ord.begin() + e);  // the centroid's rounding independent of the split order
+      Vec3 c = Vec3::Zero();
+      for (std::size_t q = b; q < e; ++q) c += I.V[ord[q]];
+      c /= static_cast<double>(e - b);
+      int best = ord[b];
+      for (std::size_t q = b + 1; q < e; ++q)
+        if ((I.V[ord[q]] - c).squaredNorm() < (I.V[best] - c).squaredNorm()) best = ord[q];
+      samples.push_back(best);
+      is_sample[best] = 1;
+      continue;
+    }
+    Vec3 lo = I.V[ord[b]], hi = lo;
+    for (std::size_t q = b; q < e; ++q) {
+      lo = lo.cwiseMin(I.V[ord[q]]);
+      hi = hi.cwiseMax(I.V[ord[q]]);
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const std::size_t mid = b + (e - b) / 2;
+    std::nth_element(ord.begin() + b, ord.begin() + mid, ord.begin() + e, [&](int x, int y) {
+      return I.V[x][axis] < I.V[y][axis] || (I.V[x][axis] == I.V[y][axis] && x < y);
+    });
+    todo.push_back({mid, e});
+    todo.push_back({b, mid});
+  }
+  I.evaluate(samples, radius, out);
+  // Every other vertex: moving least squares over the samples within ρ = 2h, linear in the 3D position (T'(c)
+  // is a function of the centre c in space, so samples across a thin part are as valid as those beside the
+  // vertex), of the unnormalised sum Σ β|e∩B| ē ēᵀ and of |B| separately. Weights (1 − d²/ρ²)²; a small ridge
+  // on the gradient keeps the fit defined where the samples are nearly coplanar (its normal component) without
+  // biasing the value at the vertex, the fit's centre. What the fit misses is mostly the exact field's own
+  // roughness from one vertex to the next, not its smooth variation: a quadratic fit over 3h left 0.8× the
+  // linear fit's error at 5× its cost (horse, bench_curvature). A vertex with fewer than 6 samples in reach (a
+  // small component, a thin tip) is evaluated exactly instead.
+  constexpr int kBasis = 4;
+  const double rho = 2 * h;
+  const auto cell_of = [&](const Vec3& p) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / rho)), static_cast<long long>(std::floor(p.y() / rho)),
+                                    static_cast<long long>(std::floor(p.z() / rho))};
+  };
+  const auto cell_key = [](long long x, long long y, long long z) {
+    return (static_cast<std::uint64_t>(x) * 73856093u) ^ (static_cast<std::uint64_t>(y) * 19349663u) ^ (static_cast<std::uint64_t>(z) * 83492791u);
+  };
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  for (const int q : samples) {
+    const auto c = cell_of(I.V[q]);
+    grid[cell_key(c[0], c[1], c[2])].push_back(q);
+  }
+  using Row = Eigen::Matrix<double, 7, 1>;  // the six entries of the sum (Sym order), then |B|
+  std::vector<Row> sample_row(nv);
+  for (const int q : samples) {
+    const Eigen::Matrix3d M = out.tensor[q] * out.area[q];
+    sample_row[q] << M(0, 0), M(0, 1), M(0, 2), M(1, 1), M(1, 2), M(2, 2), out.area[q];
+  }
+  std::vector<char> exact(nv, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, I.order.size(), 256), [&](const tbb::blocked_range<std::size_t>& rg) {
+    for (std::size_t k = rg.begin(); k != rg.end(); ++k) {
+      const int v = I.order[k];
+      if (is_sample[v]) continue;
+      const Vec3& x = I.V[v];
+      const auto c = cell_of(x);
+      Eigen::Matrix<double, kBasis, kBasis> A = Eigen::Matrix<double, kBasis, kBasis>::Zero();
+      Eigen::Matrix<double, kBasis, 7> B = Eigen::Matrix<double, kBasis, 7>::Zero();
+      int count = 0;
+      for (long long dx = -1; dx <= 1; ++dx)
+        for (long long dy = -1; dy <= 1; ++dy)
+          for (long long dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find(cell_key(c[0] + dx, c[1] + dy, c[2] + dz));
+            if (it == grid.end()) continue;
+            for (const int q : it->second) {
+              const Eigen::Vector3d d = (I.V[q] - x) / rho;
+              const double d2 = d.squaredNorm();
+              if (d2 >= 1) continue;
+              const double w = (1 - d2) * (1 - d2);
+              const Eigen::Matrix<double, kBasis, 1> a(1, d.x(), d.y(), d.z());
+              A.selfadjointView<Eigen::Lower>().rankUpdate(a, w);
+              B.noalias() += (w * a) * sample_row[q].transpose();
+              ++count;
+            }
+          }
+      if (count < 6) {
+        exact[v] = 1;
+        continue;
+      }
+      A = A.selfadjointView<Eigen::Lower>();
+      for (int i = 1; i < kBasis; ++i) A(i, i) += 1e-3 * A(0, 0);
+      const Eigen::Matrix<double, kBasis, 7> X = A.ldlt().solve(B);
+      const Row f = X.row(0).transpose();
+      if (!f.allFinite() || !(f[6] > 0)) {
+        exact[v] = 1;
+        continue;
+      }
+      Eigen::Matrix3d M;
+      M << f[0], f[1], f[2], f[1], f[3], f[4], f[2], f[4], f[5];
+      out.area[v] = f[6];
+      out.tensor[v] = M / f[6];
+    }
+  });
+  std::vector<int> rest;
+  for (const int v : I.order)
+    if (exact[v]) rest.push_back(v);
+  if (!rest.empty()) I.evaluate(rest, radius, out);
   analyse(out, I.nref);
   return out;
 }
+
 
 CurvatureField estimate(const Mesh& m, const Topology& t, double radius) {
   return MultiScaleEstimator(m, t).at_radius(radius);

@@ -6,6 +6,8 @@
 // the vertex); |e ∩ B| comes from segment–sphere clipping and |B| from clipping each triangle by the disk in
 // which the ball meets its plane (closed form). Only rounding separates the fast estimator from the naive
 // per-element sum (≤ 3e-13 relative in the tests and on bunny00, bench_curvature; the contract is 1e-9).
+// The one approximation is opt-in: at_radius(r, SamplingOptions) can evaluate the large scales exactly on a
+// subset of the vertices and interpolate the rest (SamplingOptions; pipeline parameter curvature.sample_spacing).
 //
 // A property of eq. 8.4 itself, not of this implementation: T' sums ē ēᵀ in world coordinates, so edges far
 // from v, whose tangent planes are tilted by up to r/R, leak part of their weight into the normal direction.
@@ -19,11 +21,31 @@
 
 namespace umbi::curvature {
 
+// Band-limited evaluation of a scale (an approximation of eq. 8.4, unlike at_radius(radius)): T'(c) is a smooth
+// function of the ball's centre c at the scale of the radius r — moving c by δ changes the ball only in a shell
+// of width δ, and its second differences are ~ |T'|·(δ/r)² — so at radii of many edges every vertex's exact
+// value oversamples it. With spacing s > 0 the scale is evaluated exactly on samples about s·r apart (one per
+// compact group of vertices), and every other vertex gets the moving-least-squares fit (linear in 3D, over
+// the samples within 2·s·r) of the samples' unnormalised sums and areas. Only where a sample would stand for
+// at least min_vertices vertices: the finer scales stay exact.
+// Off by default. Measured with s = 1/8 (bench_curvature, tune_selection, configs/sweep_keys.yaml; README,
+// "Session 13"): the 8, 16 and 32 % scales of horse 3.6×, 9× and 14× faster, the whole umbilics stage 2×, at a
+// median relative difference of 1.3–1.5 % from eq. 8.4 — what the fit misses is the exact field's roughness
+// from vertex to vertex; the Fig 8.14 repeatability is unchanged within its noise (bunny00 / horse / Head mean
+// 0.79 / 0.81 / 0.78 against 0.78 / 0.82 / 0.82), but the selection moves: with the watermark's 10 %
+// suppression Head's seeds go from 14 to 32 (its best score drops by one, so the slack admits a whole tier),
+// and the watermark's six-key sweep recovers 46 of 72 attacked cells against 53.
+struct SamplingOptions {
+  double spacing = 0;        // sample spacing, fraction of the radius; 0 = exact at every vertex
+  double min_vertices = 4;   // vertices per sample below which the scale is evaluated exactly (>= 1)
+};
+
 struct CurvatureOptions {
   // Radii of the ball B, in % of the bounding-box diagonal. Default: s(t)_i = t·2^i·s0 with s0 = 0.01 %,
   // i = 1..5, t ∈ {1, 10, 100} (15 scales, §8.2.4), sorted ascending.
   std::vector<double> scales_percent = default_scales();
   static std::vector<double> default_scales();
+  SamplingOptions sampling;
 };
 
 // Absolute radii (mesh units) of the scales in % of the bounding-box diagonal `diagonal`, in the given order.
@@ -100,7 +122,9 @@ class MultiScaleEstimator {
   ~MultiScaleEstimator();
   MultiScaleEstimator(const MultiScaleEstimator&) = delete;
   MultiScaleEstimator& operator=(const MultiScaleEstimator&) = delete;
-  CurvatureField at_radius(double radius) const;  // thread-safe; radius in mesh units, > 0
+  CurvatureField at_radius(double radius) const;  // thread-safe; radius in mesh units, > 0; exact (eq. 8.4)
+  // The same, band-limited where `sampling` asks for it (SamplingOptions); spacing 0 = the exact at_radius.
+  CurvatureField at_radius(double radius, const SamplingOptions& sampling) const;
   // One scale given in % of the bounding-box diagonal.
   CurvatureField at_percent(double percent) const { return at_radius(percent * 0.01 * diagonal()); }
   // The size "% of the diagonal" refers to: principal_diagonal(m) (rotation-invariant; equals the

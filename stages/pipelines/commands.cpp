@@ -123,7 +123,7 @@ int run_umbilics(const UmbilicsCmd& c) {
   std::vector<curvature::CurvatureField> fields(scales.size());
   tbb::parallel_for(std::size_t(0), scales.size(), [&](std::size_t i) {
     const double pct = o.curvature.scales_percent[i];
-    fields[i] = pm.estimator->at_radius(pct / 100.0 * pm.diagonal);
+    fields[i] = pm.estimator->at_radius(pct / 100.0 * pm.diagonal, o.curvature.sampling);
     if (o.filter.steps > 0) fields[i] = curvature::filter(*pm.mesh, *pm.topology, std::move(fields[i]), o.filter);
     scales[i] = umbilics::detect_at_scale(*pm.mesh, *pm.topology, fields[i], o.detect, pm.euler);
     scales[i].radius_percent = pct;

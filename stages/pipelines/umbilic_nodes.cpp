@@ -14,6 +14,9 @@ std::vector<ParamSpec> umbilic_params(const umbilics::UmbilicsOptions& d) {
   return {
       {"curvature.scales", Kind::number_list, curvature::CurvatureOptions::default_scales(),
        "radii of the normal-cycle ball, % of the bounding-box diagonal (default: t*2^i*0.01, i=1..5, t=1,10,100)", 1e-6, 100.0, {}},
+      {"curvature.sample_spacing", Kind::number, d.curvature.sampling.spacing,
+       "band-limited large scales: exact samples this fraction of the radius apart, the rest interpolated (0 = exact at every vertex)",
+       0.0, 1.0, {}},
       {"filter.steps", Kind::integer, static_cast<long long>(d.filter.steps), "tensor filtering steps (eq. 8.16; Fig 8.6 uses 2)", 0.0, 100.0, {}},
       {"filter.nu", Kind::number, d.filter.nu, "smoothing weight nu of eq. 8.16", 0.0, 10.0, {}},
       {"umbilics.match", Kind::number, d.select.match_percent,
@@ -48,6 +51,12 @@ std::vector<ParamSpec> umbilic_params(const umbilics::UmbilicsOptions& d) {
   };
 }
 
+curvature::SamplingOptions sampling_options(const engine::ParamSet& p) {
+  curvature::SamplingOptions o;
+  o.spacing = p.number("curvature.sample_spacing");
+  return o;
+}
+
 curvature::FilterOptions filter_options(const engine::ParamSet& p) {
   curvature::FilterOptions o;
   o.steps = static_cast<int>(p.integer("filter.steps"));
@@ -78,6 +87,7 @@ umbilics::SelectOptions select_options(const engine::ParamSet& p) {
 umbilics::UmbilicsOptions umbilic_options(const engine::ParamSet& p) {
   umbilics::UmbilicsOptions o;
   o.curvature.scales_percent = p.list("curvature.scales");
+  o.curvature.sampling = sampling_options(p);
   o.filter = filter_options(p);
   o.select = select_options(p);
   return o;
@@ -127,15 +137,15 @@ std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std
       {.name = scale,
        .inputs = {prep},
        .scope = engine::kNone,
-       .params = selection_only ? std::vector<std::string>{"curvature.scales", "filter.", "umbilics."}
-                                : std::vector<std::string>{"curvature.scales", "filter."},
+       .params = selection_only ? std::vector<std::string>{"curvature.", "filter.", "umbilics."}
+                                : std::vector<std::string>{"curvature.", "filter."},
        .replicas = [](const engine::ParamSet& p) { return static_cast<int>(p.list("curvature.scales").size()); },
        .run = engine::typed([prep, selection_only](const NodeContext& c, const NodeInputs& in) {
          const auto& pm = in.get<PreparedMesh>(prep);
          const double pct = c.params.list("curvature.scales")[static_cast<std::size_t>(c.replica)];
          std::optional<umbilics::SelectionScales> only;
          if (selection_only) only.emplace(*pm.mesh, select_options(c.params));
-         return umbilics::umbilics_at_scale(*pm.mesh, *pm.topology, *pm.estimator, pct, filter_options(c.params),
+         return umbilics::umbilics_at_scale(*pm.mesh, *pm.topology, *pm.estimator, pct, sampling_options(c.params), filter_options(c.params),
                                             umbilics::DetectOptions{}, pm.euler, only ? &*only : nullptr);
        }),
        .cost = 3.0},

@@ -18,6 +18,7 @@ namespace umbi::app {
 std::vector<engine::ParamSpec> umbilic_params(const umbilics::UmbilicsOptions& d = {});
 // The stage options from a parameter set holding umbilic_params() (each reads only its own group).
 umbilics::UmbilicsOptions umbilic_options(const engine::ParamSet& p);
+curvature::SamplingOptions sampling_options(const engine::ParamSet& p);  // curvature.sample_spacing
 curvature::FilterOptions filter_options(const engine::ParamSet& p);  // filter.*
 umbilics::SelectOptions select_options(const engine::ParamSet& p);   // umbilics.*
 

@@ -11,13 +11,14 @@
 namespace umbi::umbilics {
 
 ScaleUmbilics umbilics_at_scale(const Mesh& m, const Topology& t, const curvature::MultiScaleEstimator& est,
-                                double radius_percent, const curvature::FilterOptions& filter, const DetectOptions& detect,
+                                double radius_percent, const curvature::SamplingOptions& sampling,
+                                const curvature::FilterOptions& filter, const DetectOptions& detect,
                                 long euler_characteristic, const SelectionScales* only) {
   ScaleUmbilics s;
   if (only && !only->used(radius_percent)) {
     s.skipped = true;
   } else {
-    curvature::CurvatureField f = est.at_radius(radius_percent / 100.0 * est.diagonal());
+    curvature::CurvatureField f = est.at_radius(radius_percent / 100.0 * est.diagonal(), sampling);
     if (filter.steps > 0) f = curvature::filter(m, t, std::move(f), filter);
     s = detect_at_scale(m, t, f, detect, euler_characteristic);
   }
@@ -37,7 +38,7 @@ UmbilicsResult detect_robust_umbilics(const Mesh& m, const UmbilicsOptions& o) {
   // One slot per scale: the result of each scale is independent of the others and of the thread count.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sc.size(), 1), [&](const tbb::blocked_range<std::size_t>& br) {
     for (std::size_t s = br.begin(); s != br.end(); ++s)
-      r.scales[s] = umbilics_at_scale(m, t, est, sc[s], o.filter, o.detect, chi, o.selection_only ? &roles : nullptr);
+      r.scales[s] = umbilics_at_scale(m, t, est, sc[s], o.curvature.sampling, o.filter, o.detect, chi, o.selection_only ? &roles : nullptr);
   });
   r.selected = select_robust(m, r.scales, o.select);
   return r;

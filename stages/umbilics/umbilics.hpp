@@ -228,7 +228,8 @@ struct UmbilicsResult {
 // detection. With `only` given, a scale that selection cannot use (SelectionScales::used) comes back `skipped`
 // without being estimated. Shared by detect_robust_umbilics and the task graph's per-scale nodes.
 ScaleUmbilics umbilics_at_scale(const Mesh& m, const Topology& t, const curvature::MultiScaleEstimator& est,
-                                double radius_percent, const curvature::FilterOptions& filter, const DetectOptions& detect,
+                                double radius_percent, const curvature::SamplingOptions& sampling,
+                                const curvature::FilterOptions& filter, const DetectOptions& detect,
                                 long euler_characteristic, const SelectionScales* only = nullptr);
 
 // One shot: topology, multi-scale estimator, for each scale (in parallel, one slot each) estimate →

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 namespace umbi::watermark {
@@ -523,6 +524,9 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   // highest agreement (the margin left for an attack), then the earliest (the least distortion).
   std::vector<Vec3> best_V;
   double best_ber = 2, best_agreement = -1;
+  // The distortion of the current state when the budget check measured it, and of the state kept: the final
+  // report reuses it instead of measuring the same mesh again (a METRO pass each way).
+  std::optional<metrics::DistanceResult> cur_dist, best_dist;
   for (int round = 0;; ++round) {
     const Detection d = read_payload(c.mesh, s, key, o, &payload);
     e.round_ber.push_back(d.ber);
@@ -530,12 +534,14 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     // Rounds after the first exact reading only raise the agreement (target_agreement): they stop at the
     // distortion budget, whether or not this one reads the payload.
     const bool read_before = best_ber == 0 || (round > 0 && d.recovered);
-    const bool over_budget = round > 0 && read_before && o.target_agreement > 0 && o.max_mrms_percent > 0 &&
-                             metrics::surface_distance(input, cur).rms_diag > o.max_mrms_percent;
+    cur_dist.reset();
+    if (round > 0 && read_before && o.target_agreement > 0 && o.max_mrms_percent > 0) cur_dist = metrics::surface_distance(input, cur);
+    const bool over_budget = cur_dist && cur_dist->rms_diag > o.max_mrms_percent;
     if (round > 0 && (d.ber < best_ber || (d.ber == best_ber && d.agreement > best_agreement && !over_budget))) {
       best_ber = d.ber;
       best_agreement = d.agreement;
       best_V = cur.V;
+      best_dist = cur_dist;
       e.check = d;
       e.rounds = round;
     }
@@ -569,7 +575,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     resynchronize();
   }
   e.mesh = std::move(cur);  // the input's vertex order and connectivity
-  const auto dist = metrics::surface_distance(input, e.mesh);
+  const auto dist = best_dist ? *best_dist : metrics::surface_distance(input, e.mesh);
   e.mrms_percent = dist.rms_diag;
   e.hausdorff_percent = dist.hausdorff_diag;
   double mx = 0;

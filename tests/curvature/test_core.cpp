@@ -202,6 +202,87 @@ TEST(CurvatureHierarchy, SameBitsAtOneThread) {
   }
 }
 
+// ---- band-limited large scales (SamplingOptions) ----------------------------------------------------------
+
+// Median and maximum of |T'_a − T'_b| / |T'_b| over the vertices, and how many differ at all.
+struct TensorGap {
+  double median = 0, max = 0;
+  std::size_t differing = 0;
+};
+TensorGap tensor_gap(const cv::CurvatureField& a, const cv::CurvatureField& b) {
+  std::vector<double> rel;
+  TensorGap g;
+  for (std::size_t v = 0; v < b.size(); ++v) {
+    if (!(b.area[v] > 0)) continue;
+    rel.push_back((a.tensor[v] - b.tensor[v]).norm() / b.tensor[v].norm());
+    g.differing += a.tensor[v] != b.tensor[v];
+  }
+  std::sort(rel.begin(), rel.end());
+  if (!rel.empty()) g.median = rel[rel.size() / 2], g.max = rel.back();
+  return g;
+}
+
+TEST(CurvatureSampling, ExactWhereNotWorthIt) {
+  const Mesh m = surface(syn::Shape::torus, 3000, syn::Sampling::jittered);
+  const Topology t = Topology::build(m);
+  cv::MultiScaleEstimator est(m, t);
+  for (double pct : {2.0, 40.0}) {
+    const double r = pct * 0.01 * est.diagonal();
+    const auto exact = est.at_radius(r);
+    // spacing 0, and a sample that would stand for fewer vertices than min_vertices: the exact field, bit for bit.
+    for (const cv::SamplingOptions so : {cv::SamplingOptions{}, cv::SamplingOptions{.spacing = 0.125, .min_vertices = 1e9}}) {
+      const auto f = est.at_radius(r, so);
+      for (std::size_t v = 0; v < m.nv(); ++v) ASSERT_EQ(f.tensor[v], exact.tensor[v]) << "r=" << pct << "% vertex " << v;
+    }
+  }
+  EXPECT_THROW(est.at_radius(1.0, cv::SamplingOptions{.spacing = -1}), std::invalid_argument);
+  EXPECT_THROW(est.at_radius(1.0, cv::SamplingOptions{.spacing = 0.1, .min_vertices = 0}), std::invalid_argument);
+}
+
+TEST(CurvatureSampling, CloseToExactAndThreadIndependent) {
+  const cv::SamplingOptions kEighth{.spacing = 0.125};
+  // A jittered ellipsoid at the two largest scales of §8.2.4 (16 and 32 % of the diagonal; at 8 % a sample would
+  // stand for fewer than min_vertices of its 10k vertices): most vertices are interpolated, the field stays
+  // within a few % of eq. 8.4, and the interpolation changes no bit with the thread count. Measured: tensor
+  // median 0.23 / 0.47 %, max 5.0 / 5.8 %; curvatures (relative to the larger |κ|) median 0.19 / 0.21 %.
+  syn::SurfaceOptions so;
+  so.shape = syn::Shape::ellipsoid;
+  so.axes = Vec3(3, 2, 1);
+  so.vertices = 10000;
+  so.sampling = syn::Sampling::jittered;
+  const Mesh m = syn::make_surface(so);
+  const Topology t = Topology::build(m);
+  cv::MultiScaleEstimator est(m, t);
+  for (double pct : {16.0, 32.0}) {
+    const double r = pct * 0.01 * est.diagonal();
+    const auto exact = est.at_radius(r);
+    const auto many = est.at_radius(r, kEighth);
+    cv::CurvatureField one;
+    {
+      tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
+      one = est.at_radius(r, kEighth);
+    }
+    for (std::size_t v = 0; v < m.nv(); ++v) ASSERT_EQ(many.tensor[v], one.tensor[v]) << "r=" << pct << "% vertex " << v;
+    std::vector<double> rel, dk;
+    std::size_t interpolated = 0;
+    for (std::size_t v = 0; v < m.nv(); ++v) {
+      rel.push_back((many.tensor[v] - exact.tensor[v]).norm() / exact.tensor[v].norm());
+      interpolated += rel.back() > 1e-12;  // the samples themselves differ by rounding only
+      dk.push_back(std::max(std::abs(many.kmin[v] - exact.kmin[v]), std::abs(many.kmax[v] - exact.kmax[v])) /
+                   std::max(std::abs(exact.kmin[v]), std::abs(exact.kmax[v])));
+    }
+    std::sort(rel.begin(), rel.end());
+    std::sort(dk.begin(), dk.end());
+    std::printf("[curvature] band-limited r=%.0f%%: %zu of %zu vertices interpolated, rel tensor diff median %.2e max %.2e, "
+                "curvatures median %.2e\n", pct, interpolated, m.nv(), rel[rel.size() / 2], rel.back(), dk[dk.size() / 2]);
+    EXPECT_GT(interpolated, m.nv() / 2);  // it does interpolate
+    EXPECT_LT(interpolated, m.nv());      // ... but not the samples
+    EXPECT_LE(rel[rel.size() / 2], 0.01);
+    EXPECT_LE(rel.back(), 0.1);
+    EXPECT_LE(dk[dk.size() / 2], 0.02);
+  }
+}
+
 // ---- conventions ------------------------------------------------------------------------------------------
 
 TEST(CurvatureConventions, SignsOrientationAndBoundary) {
