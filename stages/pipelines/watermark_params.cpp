@@ -20,6 +20,9 @@ std::vector<ParamSpec> watermark_params() {
        "eigenvectors used from watermark.first on (components/3 height triplets)", 3.0, 100000.0, {}},
       {"watermark.cells", Kind::integer, static_cast<long long>(d.mark.cells),
        "cells of the median's relative position in [Cmin, Cmax] (bit = cell parity; 4 = Cayre et al., 2 = median vs mean)", 2.0, 4096.0, {}},
+      {"watermark.symbol_bits", Kind::integer, static_cast<long long>(d.mark.symbol_bits),
+       "payload bits per triplet: 1 (cell parity) or 2 (Gray code of the cell mod 4: twice the payload in the same band; cells a multiple of 4)",
+       1.0, 2.0, {}},
       {"watermark.step", Kind::number, d.mark.step,
        "floor of the cell width, times the band's rms coefficient: each triplet uses the largest power of two of cells (2..cells) that wide (0: always `cells`)", 0.0, 10.0, {}},
       {"watermark.target_agreement", Kind::number, d.target_agreement,
@@ -78,7 +81,10 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.mark.first = static_cast<int>(p.integer("watermark.first"));
   o.mark.components = static_cast<int>(p.integer("watermark.components"));
   o.mark.cells = static_cast<int>(p.integer("watermark.cells"));
-  if (o.mark.cells % 2 != 0) throw std::invalid_argument("watermark.cells must be even");
+  o.mark.symbol_bits = static_cast<int>(p.integer("watermark.symbol_bits"));
+  if (o.mark.cells % (2 * o.mark.symbol_bits) != 0)
+    throw std::invalid_argument(o.mark.symbol_bits == 2 ? "watermark.cells must be a multiple of 4 with watermark.symbol_bits 2"
+                                                        : "watermark.cells must be even");
   o.mark.strength = p.number("watermark.strength");
   o.mark.step = p.number("watermark.step");
   o.target_agreement = p.number("watermark.target_agreement");

@@ -22,14 +22,25 @@ Eigen::VectorXd heights(const std::vector<Vec3>& V, const std::vector<Vec3>* R, 
   return h;
 }
 
-void check(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout, const char* where) {
+// Checks the patch, the layout and the options; returns the number of triplets the layout covers.
+int check(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout, const HeightOptions& o,
+          const char* where) {
   if (static_cast<int>(patch.nv()) != b.vertices())
     throw std::invalid_argument(std::string(where) + ": patch has " + std::to_string(patch.nv()) + " points, the level-" +
                                 std::to_string(b.level) + " basis " + std::to_string(b.vertices()));
-  const int end = layout.first + 3 * static_cast<int>(layout.bit_of.size());
+  if (o.symbol_bits != 1 && o.symbol_bits != 2) throw std::invalid_argument(std::string(where) + ": symbol_bits must be 1 or 2");
+  const int step = 2 * o.symbol_bits;  // cell counts: even, or multiples of 4 for two-bit symbols
+  if (o.cells < step || o.cells % step != 0)
+    throw std::invalid_argument(std::string(where) + ": cells must be a multiple of " + std::to_string(step) + " and >= " + std::to_string(step));
+  if (layout.bit_of.size() % static_cast<std::size_t>(o.symbol_bits) != 0)
+    throw std::invalid_argument(std::string(where) + ": layout has " + std::to_string(layout.bit_of.size()) + " slots, not a multiple of " +
+                                std::to_string(o.symbol_bits) + " bits per triplet");
+  const int triplets = static_cast<int>(layout.bit_of.size()) / o.symbol_bits;
+  const int end = layout.first + 3 * triplets;
   if (layout.first < 1 || end > b.size())
     throw std::invalid_argument(std::string(where) + ": eigenvectors [" + std::to_string(layout.first) + ", " + std::to_string(end) +
                                 ") exceed the basis (" + std::to_string(b.size()) + " eigenvectors)");
+  return triplets;
 }
 
 struct Triplet {
@@ -53,7 +64,7 @@ struct MedianCells {
 };
 MedianCells median_cells(const Eigen::VectorXd& C, const Triplet& t, double delta, const HeightOptions& o) {
   MedianCells m;
-  m.cells = o.step > 0 ? floor_cells(t.range, delta, o.cells) : o.cells;
+  m.cells = o.step > 0 ? floor_cells(t.range, delta, o.cells, 2 * o.symbol_bits) : o.cells;
   m.unit = t.range / m.cells;
   m.x = t.range > 0 ? (C[t.order[1]] - t.lo) / m.unit : 0.0;
   return m;
@@ -95,12 +106,27 @@ CellReading read_cell(double x, int cells) {
   return r;
 }
 
-// Nearest cell coordinate to x with the wanted bit and at least `margin` half cells inside its cell.
-double target_cell(double x, bool bit, int cells, double margin) {
+namespace {
+// Gray code of cell k's position mod 4 as (high, low) bits: 0 → 00, 1 → 01, 2 → 11, 3 → 10.
+std::array<bool, 2> gray_pair(long k) {
+  const long g = k % 4;
+  return {g >= 2, g == 1 || g == 2};
+}
+// Distance from x to the nearest integer of the given parity (0 even, 1 odd) in [0, cells], or to an end.
+double parity_border_distance(double x, int parity, int cells) {
+  const double below = std::floor((x - parity) / 2) * 2 + parity, above = below + 2;
+  double d = std::min(x, cells - x);
+  if (below >= 0) d = std::min(d, x - below);
+  if (above <= cells) d = std::min(d, above - x);
+  return d;
+}
+// The cell coordinate nearest to x in a cell k with wanted(k), at least `margin` half cells inside it.
+template <class Wanted>
+double nearest_cell(double x, int cells, double margin, Wanted wanted) {
   const double half = 0.5 * margin;  // in cells
   double best = x, dist = 1e300;
   for (int k = 0; k < cells; ++k) {
-    if ((k % 2 == 1) != bit) continue;
+    if (!wanted(k)) continue;
     const double lo = k + half, hi = k + 1 - half;
     const double y = std::clamp(x, lo, hi);
     if (std::abs(y - x) < dist) {
@@ -110,10 +136,33 @@ double target_cell(double x, bool bit, int cells, double margin) {
   }
   return best;
 }
+}  // namespace
+
+std::array<CellReading, 2> read_cell_pair(double x, int cells) {
+  x = std::clamp(x, 0.0, static_cast<double>(cells) - 1e-12);
+  const auto bits = gray_pair(static_cast<long>(std::floor(x)));
+  std::array<CellReading, 2> r;
+  // The high bit flips at the even borders, the low bit at the odd ones (the ends count for both).
+  for (int i = 0; i < 2; ++i) {
+    const double conf = std::min(1.0, 2 * parity_border_distance(x, i == 0 ? 0 : 1, cells));
+    r[i].bit = bits[i];
+    r[i].soft = bits[i] ? conf : -conf;
+  }
+  return r;
+}
+
+double target_cell_pair(double x, bool high, bool low, int cells, double margin) {
+  return nearest_cell(x, cells, margin, [&](int k) { return gray_pair(k) == std::array<bool, 2>{high, low}; });
+}
+
+// Nearest cell coordinate to x with the wanted bit and at least `margin` half cells inside its cell.
+double target_cell(double x, bool bit, int cells, double margin) {
+  return nearest_cell(x, cells, margin, [&](int k) { return (k % 2 == 1) == bit; });
+}
 
 // A power of two, so that the count changes only where an attack moves the range across a factor of 2.
-int floor_cells(double range, double floor_width, int cells) {
-  int n = 2;
+int floor_cells(double range, double floor_width, int cells, int least) {
+  int n = least;
   while (2 * n <= cells && 2 * n * floor_width <= range) n *= 2;
   return n;
 }
@@ -122,11 +171,14 @@ int height_triplets(const HeightOptions& o) { return o.components / 3; }
 
 spectral::BitLayout height_layout(std::uint64_t key, const HeightOptions& o, int payload_bits) {
   if (height_triplets(o) < 1) throw std::invalid_argument("height triplets: components must be >= 3");
-  if (height_triplets(o) < payload_bits)
+  if (o.symbol_bits != 1 && o.symbol_bits != 2) throw std::invalid_argument("height triplets: symbol_bits must be 1 or 2");
+  const int slots = height_triplets(o) * o.symbol_bits;
+  if (slots < payload_bits)
     throw std::invalid_argument("watermark: every patch carries the whole payload, so watermark.bits = " + std::to_string(payload_bits) +
-                                " needs at least " + std::to_string(payload_bits) + " triplets, i.e. watermark.components >= " +
-                                std::to_string(3 * payload_bits) + " (it is " + std::to_string(o.components) + ")");
-  return spectral::bit_layout(key, o.first, height_triplets(o), payload_bits);
+                                " needs at least " + std::to_string(payload_bits) + " triplet bits, i.e. watermark.components >= " +
+                                std::to_string(3 * ((payload_bits + o.symbol_bits - 1) / o.symbol_bits)) + " with watermark.symbol_bits " +
+                                std::to_string(o.symbol_bits) + " (components is " + std::to_string(o.components) + ")");
+  return spectral::bit_layout(key, o.first, slots, payload_bits);
 }
 
 int canonical_rotation(const spectral::SpectralBasis& b, const Mesh& patch, int first) {
@@ -150,34 +202,36 @@ int canonical_rotation(const spectral::SpectralBasis& b, const Mesh& patch, int 
 
 spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout,
                                       const HeightOptions& o, const std::vector<Vec3>* reference) {
-  check(b, patch, layout, "read_heights");
-  if (o.cells < 2 || o.cells % 2 != 0) throw std::invalid_argument("read_heights: cells must be even and >= 2");
+  const int T = check(b, patch, layout, o, "read_heights");
   const auto perm = spectral::rotate_lattice(b.level, canonical_rotation(b, patch, layout.first));
-  const int T = static_cast<int>(layout.bit_of.size());
   const Eigen::VectorXd C = b.analysis.middleRows(layout.first, 3 * T) * heights(patch.V, reference, perm, spectral::patch_frame(patch, 0));
   spectral::TripletReading r;
-  r.bits.resize(T);
-  r.soft.resize(T);
-  r.cells.resize(T);
+  const std::size_t slots = layout.bit_of.size();
+  r.bits.resize(slots);
+  r.soft.resize(slots);
+  r.cells.resize(slots);
   const double delta = band_step(C, o);
   for (int j = 0; j < T; ++j) {
     const Triplet t = sort_triplet(C, 3 * j);
     const MedianCells mc = median_cells(C, t, delta, o);
-    const CellReading c = read_cell(mc.x, mc.cells);
-    r.bits[j] = c.bit;
-    r.soft[j] = c.soft;
-    r.cells[j] = mc.cells;
+    std::array<CellReading, 2> c;
+    if (o.symbol_bits == 2) c = read_cell_pair(mc.x, mc.cells);
+    else c[0] = read_cell(mc.x, mc.cells);
+    for (int i = 0; i < o.symbol_bits; ++i) {
+      const std::size_t s = static_cast<std::size_t>(o.symbol_bits * j + i);
+      r.bits[s] = c[i].bit;
+      r.soft[s] = c[i].soft;
+      r.cells[s] = mc.cells;
+    }
   }
   return r;
 }
 
 std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& patch, const std::vector<std::uint8_t>& payload,
                                 const spectral::BitLayout& layout, const HeightOptions& o, const std::vector<Vec3>* reference) {
-  check(b, patch, layout, "embed_heights");
+  const int T = check(b, patch, layout, o, "embed_heights");
   if (!(o.strength > 0 && o.strength <= 1)) throw std::invalid_argument("embed_heights: strength must be in (0, 1]");
-  if (o.cells < 2 || o.cells % 2 != 0) throw std::invalid_argument("embed_heights: cells must be even and >= 2");
   if (o.iterations < 1) throw std::invalid_argument("embed_heights: iterations must be >= 1");
-  const int T = static_cast<int>(layout.bit_of.size());
   const int nv = static_cast<int>(patch.nv());
   // The rotation and the normals are those of the unmarked patch: the band below `first` (which decides the
   // rotation) is not written, and the motion stays along the surface's own normals.
@@ -209,10 +263,11 @@ std::vector<Vec3> embed_heights(const spectral::SpectralBasis& b, const Mesh& pa
     for (int j = 0; j < T; ++j) {
       const Triplet t = sort_triplet(C, 3 * j);
       if (!(t.range > 0)) continue;
-      const bool bit = payload.at(static_cast<std::size_t>(layout.bit_of[j])) != 0;
+      const auto bit = [&](int i) { return payload.at(static_cast<std::size_t>(layout.bit_of[o.symbol_bits * j + i])) != 0; };
       const MedianCells mc = median_cells(C, t, delta, o);
       // Only a median short of its cell's margin moves; Cmin and Cmax stay (Cayre et al.).
-      const double y = target_cell(mc.x, bit, mc.cells, o.strength);
+      const double y = o.symbol_bits == 2 ? target_cell_pair(mc.x, bit(0), bit(1), mc.cells, o.strength)
+                                          : target_cell(mc.x, bit(0), mc.cells, o.strength);
       if (y != mc.x) {
         dC[layout.first + t.order[1]] = (y - mc.x) * mc.unit;
         any = true;

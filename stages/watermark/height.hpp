@@ -26,6 +26,7 @@
 // over the pairs below the watermarked band — the shape's own low frequencies, which the mark does not touch.
 #include "spectral/spectral.hpp"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -79,6 +80,14 @@ struct HeightOptions {
   // 0.3.)
   double corner_guard = 0.3;
   double edge_guard = 0.1;
+  // Payload bits per triplet: 1, or 2 — the cell index mod 4 read as a Gray code (cells 0, 1, 2, 3 → 00, 01, 11,
+  // 10), so that a slip by one cell changes one bit of the two. Each bit then flips only at every other cell
+  // border (the high bit at the even ones, the low bit at the odd ones), so at a cell's centre either bit is
+  // half a cell from its nearest flip, the same margin as the one-bit rule with cells of the same width, for
+  // twice the payload in the same band — and a median that may have to move by up to two cells instead of
+  // one. Cell counts are then multiples of 4 (from 4 up to `cells`, itself a multiple of 4). 2 lets a 64-bit
+  // payload fit the 32 triplets of the default band (watermark.symbol_bits).
+  int symbol_bits = 1;
 };
 
 // The guard window of every lattice point of `level` (lattice order), see HeightOptions::corner_guard.
@@ -92,16 +101,23 @@ struct CellReading {
   double soft = 0;
 };
 CellReading read_cell(double x, int cells);
+// With symbol_bits 2 (HeightOptions::symbol_bits): the high and the low bit of the Gray code of ⌊x⌋ mod 4, each
+// with its soft value, the signed distance in half cells (at most 1) to the nearest border where that bit
+// flips or to an end of [0, cells].
+std::array<CellReading, 2> read_cell_pair(double x, int cells);
 // The nearest cell coordinate to x that reads `bit` at least `margin` half cells inside its cell.
 double target_cell(double x, bool bit, int cells, double margin);
+// ... that reads the Gray-coded pair (high, low).
+double target_cell_pair(double x, bool high, bool low, int cells, double margin);
 
 // HeightOptions::step: the cell count of a triplet of range Cmax − Cmin = `range` when the floor of the cell
-// width is `floor_width` (> 0): the largest power of two from 2 to `cells` with range/count ≥ floor_width
-// (2 when even two cells are narrower).
-int floor_cells(double range, double floor_width, int cells);
+// width is `floor_width` (> 0): the largest power of two from `least` (2, or 4 for two-bit symbols) to `cells`
+// with range/count ≥ floor_width (`least` when even that many cells are narrower).
+int floor_cells(double range, double floor_width, int cells, int least = 2);
 
 int height_triplets(const HeightOptions& o);
-// The bit layout of the height triplets (spectral::bit_layout over ⌊components/3⌋ triplets).
+// The bit layout of the height triplets: spectral::bit_layout over symbol_bits slots per triplet (bit_of[s·j + i]
+// is the payload bit of bit i of triplet j, high bit first), ⌊components/3⌋ triplets.
 spectral::BitLayout height_layout(std::uint64_t key, const HeightOptions& o, int payload_bits);
 
 // Rotation (0..2, spectral::rotate_lattice) in which a patch is read and written.
@@ -109,7 +125,7 @@ int canonical_rotation(const spectral::SpectralBasis& b, const Mesh& patch, int 
 
 // Reads the height triplets of a patch (in its canonical rotation). With `reference` (the same lattice sampled on
 // a faired copy, patch order: WatermarkOptions::residual_fairing) the heights are measured from it instead of
-// from the patch's plane.
+// from the patch's plane. One entry of bits, soft and cells per slot of the layout (symbol_bits per triplet).
 spectral::TripletReading read_heights(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout,
                                       const HeightOptions& o, const std::vector<Vec3>* reference = nullptr);
 

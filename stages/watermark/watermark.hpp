@@ -138,9 +138,10 @@ struct WatermarkOptions {
   int level = 5;                          // remesh level L: (2^L + 1)(2^L + 2)/2 lattice points per patch
   spectral::Laplacian laplacian = spectral::Laplacian::kCombinatorial;
   HeightOptions mark;                     // band (first, components), strength, correction rounds
-  // Payload length. Each patch carries the whole payload on ⌊components/3⌋ triplets, so the payload is at most
-  // that; 16 by default because the band must stay low (64 bits need 192 eigenvectors, up to the 202nd, which
-  // the transfer reproduces badly: a third of the triplets wrong on Head even at the embedder's own uv).
+  // Payload length. Each patch carries the whole payload on ⌊components/3⌋ triplets of mark.symbol_bits bits
+  // each, so the payload is at most that; 16 by default because the band must stay low (64 one-bit triplets
+  // need 192 eigenvectors, up to the 202nd, which the transfer reproduces badly: a third of the triplets wrong
+  // on Head even at the embedder's own uv). 64 bits fit the default band with mark.symbol_bits 2.
   int payload_bits = 16;
   // Embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion; the loop stops at the first round the
   // blind detector reads the payload, so a mesh read early is marked exactly as with fewer rounds). With 6,

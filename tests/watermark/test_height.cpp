@@ -116,6 +116,83 @@ Mesh bumpy_patch() {
 
 // The guarded embedding reads back on its own lattice, does not move the guarded points at all, and leaves
 // the coefficients below the band (the shape, and the rotation's pairs) as they were.
+// Two-bit symbols (HeightOptions::symbol_bits 2): the Gray code of the cell mod 4, so neighbouring cells differ in
+// exactly one bit and each bit sits half a cell from its nearest flip at every cell centre; the target is the
+// nearest point reading both bits with the margin (brute force).
+TEST(CellRule, GrayPairsChangeOneBitPerCellAndTargetIsNearest) {
+  for (int cells : {4, 8, 32}) {
+    for (int k = 0; k < cells; ++k) {
+      const auto c = read_cell_pair(k + 0.5, cells);
+      const int g = k % 4;
+      EXPECT_EQ(c[0].bit, g >= 2) << k;
+      EXPECT_EQ(c[1].bit, g == 1 || g == 2) << k;
+      for (const auto& b : c) {
+        EXPECT_NEAR(std::abs(b.soft), 1.0, 1e-12) << k;
+        EXPECT_EQ(b.soft > 0, b.bit);
+      }
+      if (k + 1 < cells) {
+        const auto n = read_cell_pair(k + 1.5, cells);
+        EXPECT_EQ((n[0].bit != c[0].bit) + (n[1].bit != c[1].bit), 1) << k;
+        // At the border between them only the bit that flips there loses its margin.
+        const auto at = read_cell_pair(k + 1 + 1e-9, cells);
+        const int flips = n[0].bit != c[0].bit ? 0 : 1;
+        EXPECT_LT(std::abs(at[flips].soft), 1e-6) << k;
+        EXPECT_GT(std::abs(at[1 - flips].soft), 0.99) << k;
+      }
+    }
+  }
+  Rng rng(9);
+  for (int cells : {4, 8, 32}) {
+    for (int i = 0; i < 200; ++i) {
+      const double x = rng.uniform(0, cells), margin = rng.uniform(0.05, 1.0);
+      const bool hi = rng.next() >> 63, lo = rng.next() >> 63;
+      const double y = target_cell_pair(x, hi, lo, cells, margin);
+      const auto r = read_cell_pair(y, cells);
+      ASSERT_EQ(r[0].bit, hi) << x << " " << y;
+      ASSERT_EQ(r[1].bit, lo) << x << " " << y;
+      ASSERT_GE(std::min(std::abs(r[0].soft), std::abs(r[1].soft)), margin - 1e-9) << x << " " << y;
+      double best = 1e300;
+      for (double z = 0; z < cells; z += 1e-4) {
+        const auto c = read_cell_pair(z, cells);
+        if (c[0].bit == hi && c[1].bit == lo && std::min(std::abs(c[0].soft), std::abs(c[1].soft)) >= margin)
+          best = std::min(best, std::abs(z - x));
+      }
+      ASSERT_LE(std::abs(y - x), best + 2e-4) << x << " " << y;
+    }
+  }
+}
+
+// 64 bits in the default band of 32 triplets, two per triplet: read back on the patch's own lattice, every
+// triplet read in a multiple of 4 cells.
+TEST(GuardedEmbedding, SixtyFourBitsInTheDefaultBandWithTwoBitSymbols) {
+  HeightOptions o;
+  o.symbol_bits = 2;
+  const int bits = 64;
+  const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
+  const auto layout = height_layout(42, o, bits);
+  ASSERT_EQ(layout.bit_of.size(), 64u);
+  const auto payload = default_payload(42, bits);
+  const Mesh patch = bumpy_patch();
+  const auto marked = embed_heights(*basis, patch, payload, layout, o);
+  const auto r = read_heights(*basis, Mesh{marked, patch.F}, layout, o);
+  ASSERT_EQ(r.bits.size(), 64u);
+  int wrong = 0;
+  for (std::size_t j = 0; j < r.bits.size(); ++j) wrong += r.bits[j] != payload[layout.bit_of[j]];
+  // Each bit is carried once, so a triplet the guarded solve cannot write (as in the one-bit test) is a wrong
+  // bit of the patch; the vote across patches is what reads the payload.
+  std::printf("64 bits, two a triplet: %d of 64 read wrong on the marked lattice\n", wrong);
+  EXPECT_LE(wrong, 2) << "of 64 triplet bits";
+  EXPECT_LE(spectral::bit_error_rate(spectral::vote(r, layout, bits).bits, payload), 2.0 / 64);
+  for (int c : r.cells) EXPECT_TRUE(c >= 4 && c <= o.cells && (c & (c - 1)) == 0) << c;
+  // Unmarked, the same patch reads something else (the rule is not vacuous).
+  const auto before = read_heights(*basis, patch, layout, o);
+  int differ = 0;
+  for (std::size_t j = 0; j < before.bits.size(); ++j) differ += before.bits[j] != payload[layout.bit_of[j]];
+  EXPECT_GE(differ, 16);
+  o.cells = 30;  // not a multiple of 4
+  EXPECT_THROW(read_heights(*basis, patch, layout, o), std::invalid_argument);
+}
+
 TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
   HeightOptions o;  // defaults: band 30–126, 32 cells, guards 0.3 / 0.1
   const int bits = 16;
@@ -263,6 +340,10 @@ TEST(HeightLayout, RefusesABandTooNarrowForThePayload) {
   }
   o.components = 192;
   EXPECT_EQ(height_layout(42, o, 64).bit_of.size(), 64u);
+  o.components = 96;
+  o.symbol_bits = 2;  // two bits a triplet: 64 slots in the default band
+  EXPECT_EQ(height_layout(42, o, 64).bit_of.size(), 64u);
+  EXPECT_THROW(height_layout(42, o, 65), std::invalid_argument);
 }
 
 TEST(CellFloor, LargestPowerOfTwoOfCellsAtLeastTheFloorWide) {
