@@ -159,7 +159,8 @@ struct WatermarkOptions {
   // keys (configs/sweep_keys.yaml, Bunny / Horse / Head × noise 0.02 %, smoothing 2, decimation 5 %, cropping
   // 1 %; README "Session 12"): 53 of the 72 attacked cells against 46 at 0 (28 / 25 on keys k1–k3 / k4–k6
   // against 28 / 18), mean BER 0.055 against 0.079, every unattacked MRMS ≤ 0.048 % with the budget; the price
-  // is embedding time (bunny00: up to 4 rounds).
+  // is embedding time (bunny00: up to 4 rounds). Session 13: 0.6 recovers 55 of 72 (BER 0.045, agreement
+  // 0.308), and 61 with a band of 48 (HeightOptions::components, whose note says why it is not the default yet).
   double target_agreement = 0.45;
   // Distortion budget of those extra rounds (% of the diagonal, MRMS against the input; 0 = none): once the
   // payload is read, a round whose marked mesh exceeds it ends the rounds, and such a state is kept only if it

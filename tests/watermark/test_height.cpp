@@ -162,10 +162,11 @@ TEST(CellRule, GrayPairsChangeOneBitPerCellAndTargetIsNearest) {
   }
 }
 
-// 64 bits in the default band of 32 triplets, two per triplet: read back on the patch's own lattice, every
+// 64 bits in the band 30–126 of 32 triplets, two per triplet: read back on the patch's own lattice, every
 // triplet read in a multiple of 4 cells.
-TEST(GuardedEmbedding, SixtyFourBitsInTheDefaultBandWithTwoBitSymbols) {
+TEST(GuardedEmbedding, SixtyFourBitsInNinetySixComponentsWithTwoBitSymbols) {
   HeightOptions o;
+  o.components = 96;
   o.symbol_bits = 2;
   const int bits = 64;
   const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
@@ -243,7 +244,8 @@ TEST(GuardedEmbedding, ReadsBackMovesNothingInTheGuardAndKeepsTheLowBand) {
 // relief's own gradient. Payload-free: bits of the band read before and after the slide.
 TEST(ResidualHeights, SlidingTheLatticeFlipsFewerTripletsThanHeightsOverThePlane) {
   HeightOptions o;
-  o.step = 0.05;  // the plane's floor (HeightOptions::step), used for both readings
+  o.step = 0.05;       // the plane's floor (HeightOptions::step), used for both readings
+  o.components = 96;   // the band 30–126 it was measured on (with 48: 18 flips over the plane, 11 over the reference)
   const int bits = 16;
   const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
   const auto layout = height_layout(42, o, bits);
@@ -304,6 +306,7 @@ TEST(GuardedEmbedding, FoldedPatchIsMarkedWithoutSpikes) {
   }
   HeightOptions o;
   o.step = 0.05;  // heights over the plane, with the plane's floor (the bounds below were measured with it)
+  o.components = 96;  // ... and with the band 30–126 (with 48 the rms motion is 0.0016)
   const int bits = 16;
   const auto basis = spectral::basis_for_level(5, o.first + 3 * height_triplets(o));
   const auto layout = height_layout(7, o, bits);
@@ -330,7 +333,8 @@ TEST(GuardedEmbedding, FoldedPatchIsMarkedWithoutSpikes) {
 // Every patch carries the whole payload: a band with fewer triplets than payload bits is refused, naming the
 // parameter to change (it used to write only the first bits of the permutation and leave the rest unread).
 TEST(HeightLayout, RefusesABandTooNarrowForThePayload) {
-  HeightOptions o;  // 96 components: 32 triplets
+  HeightOptions o;
+  o.components = 96;  // 32 triplets
   EXPECT_NO_THROW(height_layout(42, o, 32));
   try {
     height_layout(42, o, 64);
@@ -341,7 +345,7 @@ TEST(HeightLayout, RefusesABandTooNarrowForThePayload) {
   o.components = 192;
   EXPECT_EQ(height_layout(42, o, 64).bit_of.size(), 64u);
   o.components = 96;
-  o.symbol_bits = 2;  // two bits a triplet: 64 slots in the default band
+  o.symbol_bits = 2;  // two bits a triplet: 64 slots in 96 components
   EXPECT_EQ(height_layout(42, o, 64).bit_of.size(), 64u);
   EXPECT_THROW(height_layout(42, o, 65), std::invalid_argument);
 }
