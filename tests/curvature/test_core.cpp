@@ -26,11 +26,12 @@ double axis_angle(const Vec3& a, const Vec3& b) {
   return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * kDeg;
 }
 
-Mesh surface(syn::Shape s, int nv, syn::Sampling sampling = syn::Sampling::regular) {
+Mesh surface(syn::Shape s, int nv, syn::Sampling sampling = syn::Sampling::regular, const Vec3& axes = syn::SurfaceOptions{}.axes) {
   syn::SurfaceOptions o;
   o.shape = s;
   o.vertices = nv;
   o.sampling = sampling;
+  o.axes = axes;
   return syn::make_surface(o);
 }
 
@@ -245,12 +246,7 @@ TEST(CurvatureSampling, CloseToExactAndThreadIndependent) {
   // stand for fewer than min_vertices of its 10k vertices): most vertices are interpolated, the field stays
   // within a few % of eq. 8.4, and the interpolation changes no bit with the thread count. Measured: tensor
   // median 0.23 / 0.47 %, max 5.0 / 5.8 %; curvatures (relative to the larger |κ|) median 0.19 / 0.21 %.
-  syn::SurfaceOptions so;
-  so.shape = syn::Shape::ellipsoid;
-  so.axes = Vec3(3, 2, 1);
-  so.vertices = 10000;
-  so.sampling = syn::Sampling::jittered;
-  const Mesh m = syn::make_surface(so);
+  const Mesh m = surface(syn::Shape::ellipsoid, 10000, syn::Sampling::jittered, Vec3(3, 2, 1));
   const Topology t = Topology::build(m);
   cv::MultiScaleEstimator est(m, t);
   for (double pct : {16.0, 32.0}) {
