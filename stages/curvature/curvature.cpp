@@ -995,14 +995,15 @@ CurvatureField MultiScaleEstimator::at_radius(double radius, const SamplingOptio
     return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / rho)), static_cast<long long>(std::floor(p.y() / rho)),
                                     static_cast<long long>(std::floor(p.z() / rho))};
   };
-  const auto cell_key = [](long long x, long long y, long long z) {
-    return (static_cast<std::uint64_t>(x) * 73856093u) ^ (static_cast<std::uint64_t>(y) * 19349663u) ^ (static_cast<std::uint64_t>(z) * 83492791u);
+  using Cell = std::array<long long, 3>;
+  struct CellHash {
+    std::size_t operator()(const Cell& c) const {
+      return static_cast<std::size_t>((static_cast<std::uint64_t>(c[0]) * 73856093u) ^ (static_cast<std::uint64_t>(c[1]) * 19349663u) ^
+                                      (static_cast<std::uint64_t>(c[2]) * 83492791u));
+    }
   };
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;
-  for (const int q : samples) {
-    const auto c = cell_of(I.V[q]);
-    grid[cell_key(c[0], c[1], c[2])].push_back(q);
-  }
+  std::unordered_map<Cell, std::vector<int>, CellHash> grid;  // keyed by the cell itself: colliding hashes stay apart
+  for (const int q : samples) grid[cell_of(I.V[q])].push_back(q);
   using Row = Eigen::Matrix<double, 7, 1>;  // the six entries of the sum (Sym order), then |B|
   std::vector<Row> sample_row(nv);
   for (const int q : samples) {
@@ -1022,7 +1023,7 @@ CurvatureField MultiScaleEstimator::at_radius(double radius, const SamplingOptio
       for (long long dx = -1; dx <= 1; ++dx)
         for (long long dy = -1; dy <= 1; ++dy)
           for (long long dz = -1; dz <= 1; ++dz) {
-            const auto it = grid.find(cell_key(c[0] + dx, c[1] + dy, c[2] + dz));
+            const auto it = grid.find(Cell{c[0] + dx, c[1] + dy, c[2] + dz});
             if (it == grid.end()) continue;
             for (const int q : it->second) {
               const Eigen::Vector3d d = (I.V[q] - x) / rho;
