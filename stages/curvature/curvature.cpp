@@ -477,6 +477,37 @@ inline bool cut_triangle_far(const TriCorners& tc, const TriData& td, const Vec3
 
 }  // namespace
 
+// Recursive median splits of the vertex list `ord` (positions V) along the longest axis of each range's box, at
+// multiples of `leaf`, depth first: every run of `leaf` consecutive entries from the start is a compact group,
+// and consecutive groups are close. Ties are broken by vertex index, so the groups are a function of the
+// coordinates. on_leaf(b, e) is called for each final range [b, e) (at most `leaf` entries), in order.
+namespace {
+template <class OnLeaf>
+void median_split(const std::vector<Vec3>& V, std::vector<int>& ord, std::size_t leaf, OnLeaf&& on_leaf) {
+  std::vector<std::pair<std::size_t, std::size_t>> todo{{0, ord.size()}};
+  while (!todo.empty()) {
+    const auto [b, e] = todo.back();
+    todo.pop_back();
+    if (e - b <= leaf) {
+      if (e > b) on_leaf(b, e);
+      continue;
+    }
+    Vec3 lo = V[ord[b]], hi = lo;
+    for (std::size_t q = b; q < e; ++q) {
+      lo = lo.cwiseMin(V[ord[q]]);
+      hi = hi.cwiseMax(V[ord[q]]);
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const std::size_t k = (e - b + leaf - 1) / leaf, mid = b + k / 2 * leaf;
+    std::nth_element(ord.begin() + b, ord.begin() + mid, ord.begin() + e,
+                     [&](int x, int y) { return V[x][axis] < V[y][axis] || (V[x][axis] == V[y][axis] && x < y); });
+    todo.push_back({mid, e});
+    todo.push_back({b, mid});
+  }
+}
+}  // namespace
+
 struct MultiScaleEstimator::Impl {
   std::vector<Vec3> V;
   std::vector<Vec3> nref;
@@ -650,25 +681,7 @@ MultiScaleEstimator::MultiScaleEstimator(const Mesh& m, const Topology& t) : imp
       // radius widens the band of leaves each of its vertices examines; runs of the Morton curve used before
       // straddle its jumps, −4 % on the whole stage). Depth-first order keeps consecutive clusters close. The
       // split sets are a function of the coordinates (ties broken by vertex index), so the clusters are too.
-      std::vector<std::pair<std::size_t, std::size_t>> todo{{0, I.order.size()}};
-      while (!todo.empty()) {
-        const auto [b, e] = todo.back();
-        todo.pop_back();
-        if (e - b <= kClusterSize) continue;
-        Vec3 lo = m.V[I.order[b]], hi = lo;
-        for (std::size_t q = b; q < e; ++q) {
-          lo = lo.cwiseMin(m.V[I.order[q]]);
-          hi = hi.cwiseMax(m.V[I.order[q]]);
-        }
-        int axis = 0;
-        (hi - lo).maxCoeff(&axis);
-        const std::size_t k = (e - b + kClusterSize - 1) / kClusterSize, mid = b + k / 2 * kClusterSize;
-        std::nth_element(I.order.begin() + b, I.order.begin() + mid, I.order.begin() + e, [&](int x, int y) {
-          return m.V[x][axis] < m.V[y][axis] || (m.V[x][axis] == m.V[y][axis] && x < y);
-        });
-        todo.push_back({mid, e});
-        todo.push_back({b, mid});
-      }
+      median_split(m.V, I.order, kClusterSize, [](std::size_t, std::size_t) {});
     }
     std::vector<TriCorners> tc(m.nf());
     std::vector<TriData> td(m.nf());
@@ -944,42 +957,23 @@ CurvatureField MultiScaleEstimator::at_radius(double radius, const SamplingOptio
     analyse(out, I.nref);
     return out;
   }
-  // Samples: recursive median splits of the vertices (longest axis, ties by index: a function of the mesh) into
-  // groups of at most per_sample; each group's sample is its vertex nearest the group's centroid. Depth-first
-  // order keeps consecutive samples close, so runs of them make compact clusters for evaluate().
+  // Samples: the vertices in median-split groups of per_sample (as the clusters, median_split); each group's
+  // sample is its vertex nearest the group's centroid. Consecutive samples are close, so runs of them make
+  // compact clusters for evaluate().
   const std::size_t group = static_cast<std::size_t>(per_sample);
   std::vector<int> ord = I.order, samples;
   std::vector<char> is_sample(nv, 0);
-  std::vector<std::pair<std::size_t, std::size_t>> todo{{0, ord.size()}};
-  while (!todo.empty()) {
-    const auto [b, e] = todo.back();
-    todo.pop_back();
-    if (e - b <= group) {
-      std::sort(ord.begin() + b, ord.begin() + e);  // the centroid's rounding independent of the split order
-      Vec3 c = Vec3::Zero();
-      for (std::size_t q = b; q < e; ++q) c += I.V[ord[q]];
-      c /= static_cast<double>(e - b);
-      int best = ord[b];
-      for (std::size_t q = b + 1; q < e; ++q)
-        if ((I.V[ord[q]] - c).squaredNorm() < (I.V[best] - c).squaredNorm()) best = ord[q];
-      samples.push_back(best);
-      is_sample[best] = 1;
-      continue;
-    }
-    Vec3 lo = I.V[ord[b]], hi = lo;
-    for (std::size_t q = b; q < e; ++q) {
-      lo = lo.cwiseMin(I.V[ord[q]]);
-      hi = hi.cwiseMax(I.V[ord[q]]);
-    }
-    int axis = 0;
-    (hi - lo).maxCoeff(&axis);
-    const std::size_t mid = b + (e - b) / 2;
-    std::nth_element(ord.begin() + b, ord.begin() + mid, ord.begin() + e, [&](int x, int y) {
-      return I.V[x][axis] < I.V[y][axis] || (I.V[x][axis] == I.V[y][axis] && x < y);
-    });
-    todo.push_back({mid, e});
-    todo.push_back({b, mid});
-  }
+  median_split(I.V, ord, group, [&](std::size_t b, std::size_t e) {
+    std::sort(ord.begin() + b, ord.begin() + e);  // the centroid's rounding independent of the split order
+    Vec3 c = Vec3::Zero();
+    for (std::size_t q = b; q < e; ++q) c += I.V[ord[q]];
+    c /= static_cast<double>(e - b);
+    int best = ord[b];
+    for (std::size_t q = b + 1; q < e; ++q)
+      if ((I.V[ord[q]] - c).squaredNorm() < (I.V[best] - c).squaredNorm()) best = ord[q];
+    samples.push_back(best);
+    is_sample[best] = 1;
+  });
   I.evaluate(samples, radius, out);
   // Every other vertex: moving least squares over the samples within ρ = 2h, linear in the 3D position (T'(c)
   // is a function of the centre c in space, so samples across a thin part are as valid as those beside the

@@ -29,8 +29,8 @@ namespace umbi::curvature {
 // the samples within 2·s·r) of the samples' unnormalised sums and areas. Only where a sample would stand for
 // at least min_vertices vertices: the finer scales stay exact.
 // Off by default. Measured with s = 1/8 (bench_curvature, tune_selection, configs/sweep_keys.yaml; README,
-// "Session 13"): the 8, 16 and 32 % scales of horse 3.6×, 9× and 14× faster, the whole umbilics stage 2×, at a
-// median relative difference of 1.3–1.5 % from eq. 8.4 — what the fit misses is the exact field's roughness
+// "Session 13"): the 8, 16 and 32 % scales of horse 3.9×, 9.9× and 13.6× faster, the whole umbilics stage 2×,
+// at a median relative difference of 1.35–1.6 % from eq. 8.4 — what the fit misses is the exact field's roughness
 // from vertex to vertex; the Fig 8.14 repeatability is unchanged within its noise (bunny00 / horse / Head mean
 // 0.79 / 0.81 / 0.78 against 0.78 / 0.82 / 0.82), but the selection moves: with the watermark's 10 %
 // suppression Head's seeds go from 14 to 32 (its best score drops by one, so the slack admits a whole tier),

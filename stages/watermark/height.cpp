@@ -22,13 +22,17 @@ Eigen::VectorXd heights(const std::vector<Vec3>& V, const std::vector<Vec3>* R, 
   return h;
 }
 
+void check_symbol_bits(const HeightOptions& o, const std::string& where) {
+  if (o.symbol_bits != 1 && o.symbol_bits != 2) throw std::invalid_argument(where + ": symbol_bits must be 1 or 2");
+}
+
 // Checks the patch, the layout and the options; returns the number of triplets the layout covers.
 int check(const spectral::SpectralBasis& b, const Mesh& patch, const spectral::BitLayout& layout, const HeightOptions& o,
           const char* where) {
   if (static_cast<int>(patch.nv()) != b.vertices())
     throw std::invalid_argument(std::string(where) + ": patch has " + std::to_string(patch.nv()) + " points, the level-" +
                                 std::to_string(b.level) + " basis " + std::to_string(b.vertices()));
-  if (o.symbol_bits != 1 && o.symbol_bits != 2) throw std::invalid_argument(std::string(where) + ": symbol_bits must be 1 or 2");
+  check_symbol_bits(o, where);
   const int step = 2 * o.symbol_bits;  // cell counts: even, or multiples of 4 for two-bit symbols
   if (o.cells < step || o.cells % step != 0)
     throw std::invalid_argument(std::string(where) + ": cells must be a multiple of " + std::to_string(step) + " and >= " + std::to_string(step));
@@ -171,7 +175,7 @@ int height_triplets(const HeightOptions& o) { return o.components / 3; }
 
 spectral::BitLayout height_layout(std::uint64_t key, const HeightOptions& o, int payload_bits) {
   if (height_triplets(o) < 1) throw std::invalid_argument("height triplets: components must be >= 3");
-  if (o.symbol_bits != 1 && o.symbol_bits != 2) throw std::invalid_argument("height triplets: symbol_bits must be 1 or 2");
+  check_symbol_bits(o, "height triplets");
   const int slots = height_triplets(o) * o.symbol_bits;
   if (slots < payload_bits)
     throw std::invalid_argument("watermark: every patch carries the whole payload, so watermark.bits = " + std::to_string(payload_bits) +

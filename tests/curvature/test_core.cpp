@@ -245,7 +245,7 @@ TEST(CurvatureSampling, CloseToExactAndThreadIndependent) {
   // A jittered ellipsoid at the two largest scales of §8.2.4 (16 and 32 % of the diagonal; at 8 % a sample would
   // stand for fewer than min_vertices of its 10k vertices): most vertices are interpolated, the field stays
   // within a few % of eq. 8.4, and the interpolation changes no bit with the thread count. Measured: tensor
-  // median 0.23 / 0.47 %, max 5.0 / 5.8 %; curvatures (relative to the larger |κ|) median 0.19 / 0.21 %.
+  // median 0.30 / 0.49 %, max 4.8 / 7.7 %; curvatures (relative to the larger |κ|) median 0.25 / 0.23 %.
   const Mesh m = surface(syn::Shape::ellipsoid, 10000, syn::Sampling::jittered, Vec3(3, 2, 1));
   const Topology t = Topology::build(m);
   cv::MultiScaleEstimator est(m, t);
