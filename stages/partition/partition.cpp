@@ -317,15 +317,40 @@ Attempt run_once(const Mesh& m, const Topology& t, const std::vector<geo::Surfac
     scores.push_back(std::move(w.score));
   }
   const int np = static_cast<int>(out.patches.size());
-  std::vector<double> best(m.nf(), kInf);
-  std::vector<int> owner(m.nf(), -1);
-  for (int p = 0; p < np; ++p) {
-    const auto& cl = out.patches[p].claimed;
-    for (std::size_t i = 0; i < cl.size(); ++i)
-      if (owner[cl[i]] < 0 || scores[p][i] < best[cl[i]]) { best[cl[i]] = scores[p][i]; owner[cl[i]] = p; }
-  }
+  // Merge (step 4): each claimed face to the least distorted claim; `skip` patches claim nothing.
+  const auto compete = [&](const std::vector<char>& skip) {
+    std::vector<double> best(m.nf(), kInf);
+    std::vector<int> owner(m.nf(), -1);
+    for (int p = 0; p < np; ++p) {
+      if (!skip.empty() && skip[p]) continue;
+      const auto& cl = out.patches[p].claimed;
+      for (std::size_t i = 0; i < cl.size(); ++i)
+        if (owner[cl[i]] < 0 || scores[p][i] < best[cl[i]]) { best[cl[i]] = scores[p][i]; owner[cl[i]] = p; }
+    }
+    return owner;
+  };
+  std::vector<int> owner = compete({});
   A.claim_patch = owner;
   for (std::size_t f = 0; f < m.nf(); ++f) out.uncovered_faces += owner[f] < 0;
+  // Slivers (min_claim_share): four near-cocircular seeds give two Voronoi vertices close together, and one of
+  // their curved triangles is a sliver of its circle patch, claiming a few faces which it keeps or loses to its
+  // neighbours (the merge above, then drop_remnants) by margins that rounding decides — a similarity of the
+  // marked bunny-libigl gave one patch more in 3 of 7 trials. Its claim is small either way, so the faces are
+  // merged again without it. The measure is the patch's own (claim / circle patch area), not relative to the
+  // other patches, so that a cut elsewhere does not change it. Coverage (the virtual seeds) still counts the
+  // sliver's claim: its few faces are not an uncovered region, and the virtual seeds, hence the rest of the
+  // partition, stay those without the rule.
+  if (o.min_claim_share > 0 && np > 0) {
+    std::vector<char> sliver(np, 0);
+    for (int p = 0; p < np; ++p) {
+      double claim = 0, disk = 0;
+      for (int f : out.patches[p].claimed) claim += face_area(m, f);
+      for (int f : out.patches[p].disk.faces) disk += face_area(m, f);
+      sliver[p] = claim < o.min_claim_share * disk;
+      out.sliver_patches += sliver[p];
+    }
+    if (out.sliver_patches > 0) owner = compete(sliver);
+  }
   // Each patch keeps its largest connected piece (area, then lexicographically smallest barycentre).
   std::vector<std::vector<int>> pf(np);
   for (std::size_t f = 0; f < m.nf(); ++f)
@@ -860,7 +885,7 @@ void write_partition_summary(const std::string& path, const Partition& p) {
   int nonbij = 0;
   for (const Patch& P : p.patches) nonbij += !P.bijective;
   os << "seeds: " << p.seeds.size() << "\nvirtual_seeds: " << p.virtual_seeds << "\npatches: " << p.patches.size()
-     << "\nfailed_patches: " << p.failed_patches << "\nuncovered_faces: " << p.uncovered_faces
+     << "\nfailed_patches: " << p.failed_patches << "\nsliver_patches: " << p.sliver_patches << "\nuncovered_faces: " << p.uncovered_faces
      << "\nunassigned_faces: " << p.unassigned_faces << "\nnon_bijective_patches: " << nonbij << '\n';
 }
 

@@ -16,7 +16,9 @@
 //     one whose parameterization is less distorted at that face (score |ln σ1/σ2| + |ln σ1σ2|, after scaling
 //     uv to the patch's area); ties to the lower patch index. Faces the disk map crushes (σ1σ2 below
 //     crushed_area_ratio: a leg or an ear inside the circle) are not claimed: no lattice drawn in that disk
-//     could follow them. Each patch then keeps only its largest connected piece (by area).
+//     could follow them. With min_claim_share, a sliver (a claim that is a small share of its own circle patch:
+//     two Voronoi vertices close together) is left out of the merge. Each patch then keeps only its largest
+//     connected piece (by area).
 //  5. Coverage: faces nobody claims are "uncovered". Every uncovered region larger than virtual_region_percent
 //     of the area (up to virtual_seeds_per_round of them, largest first) gets a virtual seed at its vertex
 //     farthest from all seeds (chapter: "virtual geodesic circles centred at the farthest point") and
@@ -85,6 +87,12 @@ struct PartitionOptions {
   // Drop remnant curved triangles (a few faces left after merging that lie farther from one of their seeds than
   // they are wide); their faces join the nearest patches.
   bool drop_remnants = true;
+  // Drop a curved triangle whose claim (step 3) covers less than this share of its own circle patch's area: the
+  // sliver of two Voronoi vertices close together (four near-cocircular seeds), whose few faces it keeps or
+  // loses to its neighbours by margins rounding decides; its faces are merged again without it (dimensionless;
+  // seeds at a circle's centre-spread give ~0.15–0.25; 0 keeps all, the chapter's construction, whose Euler
+  // count 2k − 4 + 4g a dropped sliver breaks). The watermark sets it (watermark.hpp).
+  double min_claim_share = 0.0;
   // Cut each circle patch exactly at its geodesic circle (harmonic_clipped_disk_map), centred at the Voronoi
   // vertex's equidistant point, instead of keeping the whole faces within the circle around the junction face's
   // barycentre (§8.3.2): the circle map — and with triangle_maps = false the lattice — then follows the
@@ -132,6 +140,7 @@ struct Partition {
   int uncovered_faces = 0;                    // faces no curved triangle claimed (before merging into neighbours)
   int unassigned_faces = 0;                   // faces left with patch −1 at the end
   int failed_patches = 0;                     // dropped centroids: circle patch not mappable, or left empty
+  int sliver_patches = 0;                     // of those, dropped by PartitionOptions::min_claim_share
 };
 
 // Partition of the mesh into curved triangles between the seeds. Throws std::invalid_argument on bad seeds or

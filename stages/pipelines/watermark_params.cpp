@@ -71,6 +71,9 @@ std::vector<ParamSpec> watermark_params() {
        "cut each circle patch exactly at its geodesic circle (a lattice that follows the surface, not its sampling)", {}, {}, {}},
       {"partition.drop_remnants", Kind::boolean, d.partition.drop_remnants,
        "drop curved triangles left as remnants by the merge (faces farther from a seed than they are wide)", {}, {}, {}},
+      {"partition.min_claim_share", Kind::number, d.partition.min_claim_share,
+       "drop curved triangles whose claim covers less than this share of their own circle patch (slivers between near-cocircular seeds; 0: keep all)",
+       0.0, 1.0, {}},
   };
 }
 
@@ -110,6 +113,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));
   o.partition.drop_remnants = p.boolean("partition.drop_remnants");
   o.partition.clip_circles = p.boolean("partition.clip_circles");
+  o.partition.min_claim_share = p.number("partition.min_claim_share");
   return o;
 }
 

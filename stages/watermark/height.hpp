@@ -39,17 +39,15 @@ struct HeightOptions {
   // 0.21 / 0.065 / 0.034 / 0.038 % of the diagonal. Lower bands cost more, higher ones the transfer and the
   // coarse meshes reproduce less well.
   int first = 30;
-  // Eigenvectors used from `first` on: ⌊components/3⌋ triplets; 96 (band 30–126: 32 triplets, each bit of the
-  // 16-bit payload twice). Session 13 measured 48 (band 30–78, each bit once: the upper half of the band has the
-  // shortest wavelengths, which a lattice slid by a re-sampled synchronisation turns into noise): over six keys
-  // (configs/sweep_keys.yaml; README "Session 13") 54 of 72 attacked cells against 53, mean BER 0.052 against
-  // 0.055, mean patch agreement 0.342 against 0.277, all 18 closed meshes read, rocker-arm's MRMS 0.029 % instead
-  // of 0.059; with WatermarkOptions::target_agreement 0.6 as well, 61 of 72 (BER 0.032, agreement 0.359). Not the
-  // default yet: on bunny-libigl marked that way, 3 of 7 similarities give the partition one more patch (the
-  // circle patch of a junction beside another of two of its seeds claims 4–5 faces, and keeps some or loses all
-  // of them to its neighbours' lower distortion by a margin that rounding decides; the bits stay the same),
-  // which BlindRoundTrip.SimilarityChangesNoBit forbids.
-  int components = 96;
+  // Eigenvectors used from `first` on: ⌊components/3⌋ triplets; 48 since session 14 (band 30–78: 16 triplets,
+  // each bit of the 16-bit payload once). Until then 96 (band 30–126, each bit twice): the upper half of that
+  // band holds the shortest wavelengths, which a lattice slid by a re-sampled synchronisation turns into
+  // noise, so its repetitions added noise rather than votes. Measured over six keys (configs/sweep_keys.yaml;
+  // README "Session 13"): 54 of 72 attacked cells against 53, mean BER 0.052 against 0.055, mean patch
+  // agreement 0.342 against 0.277, all 18 closed meshes read, rocker-arm's MRMS 0.029 % instead of 0.059;
+  // with WatermarkOptions::target_agreement 0.6 as well (the pair that became the default, after the sliver
+  // rule of PartitionOptions::min_claim_share fixed the similarity invariance it had broken), 61 of 72.
+  int components = 48;
   // Cells of the median's relative position t = (Cinter − Cmin)/(Cmax − Cmin) ∈ [0, 1]: the bit is
   // ⌊cells·t⌋ mod 2. Cayre et al.'s rule ("the half of [Cmin, Cmax] that holds Cinter, then the side of its
   // midpoint") is cells = 4 exactly. More cells keep the rule's invariance (to scale, and to the smooth gain an
@@ -96,7 +94,7 @@ struct HeightOptions {
   // half a cell from its nearest flip, the same margin as the one-bit rule with cells of the same width, for
   // twice the payload in the same band — and a median that may have to move by up to two cells instead of
   // one. Cell counts are then multiples of 4 (from 4 up to `cells`, itself a multiple of 4). 2 lets a 64-bit
-  // payload fit the 32 triplets of the default band (watermark.symbol_bits).
+  // payload fit the 32 triplets of a band of 96 (watermark.symbol_bits, watermark.components).
   int symbol_bits = 1;
 };
 

@@ -130,9 +130,20 @@ struct WatermarkOptions {
   // configs/fig8_15.yaml (another key and cut) cover 25 % recovers no more cells and loses Horse's noise
   // 0.01 % and Head's BER ≤ 0.1 at noise 0.02 %; smaller radii add seeds everywhere and the small patches read
   // worse (Head, 10 %: 118 patches, nothing read after noise 0.02 %).
+  // partition.min_claim_share 0.025 (session 14): a curved triangle whose claim covers less than 2.5 % of its
+  // own circle patch is a sliver between near-cocircular seeds and is dropped (its faces merged again without
+  // it). Sorted, those shares leave a gap there (bunny-libigl marked: 0.007–0.020, then 0.060; bunny00
+  // 0.006–0.008, then 0.058; horse 0.011, then 0.038; bunny00 cropped 1 %: 0.020, then 0.034; the median is
+  // 0.13–0.20). Without it, a similarity of the marked bunny-libigl gave the detector one patch more in 3 of 7
+  // trials (BlindRoundTrip.SimilarityChangesNoBit); with it 0 of 12, and the six-key protocol recovers the same
+  // 61 of 72 attacked cells (mean BER 0.036 against 0.032, agreement 0.365 against 0.359). Measured against
+  // the median claim instead (below 0.1 of it) the rule also dropped patches cut by a cropping's border (Bunny,
+  // cropping 1 %: 2 of 6 keys lost) and recovered 59 (BER 0.041); 58 (BER 0.046) when the coverage rounds did
+  // not see the slivers' claims either (other virtual seeds, so other partitions).
   partition::PartitionOptions partition = [] {
     partition::PartitionOptions p;
     p.triangle_maps = false;
+    p.min_claim_share = 0.025;
     return p;
   }();
   int level = 5;                          // remesh level L: (2^L + 1)(2^L + 2)/2 lattice points per patch
@@ -141,7 +152,7 @@ struct WatermarkOptions {
   // Payload length. Each patch carries the whole payload on ⌊components/3⌋ triplets of mark.symbol_bits bits
   // each, so the payload is at most that; 16 by default because the band must stay low (64 one-bit triplets
   // need 192 eigenvectors, up to the 202nd, which the transfer reproduces badly: a third of the triplets wrong
-  // on Head even at the embedder's own uv). 64 bits fit the default band with mark.symbol_bits 2.
+  // on Head even at the embedder's own uv). 64 bits fit a band of 96 (mark.components) with mark.symbol_bits 2.
   int payload_bits = 16;
   // Embed → blind detect → re-embed rounds, ≥ 1 (each adds distortion; the loop stops at the first round the
   // blind detector reads the payload, so a mesh read early is marked exactly as with fewer rounds). With 6,
@@ -160,8 +171,9 @@ struct WatermarkOptions {
   // 1 %; README "Session 12"): 53 of the 72 attacked cells against 46 at 0 (28 / 25 on keys k1–k3 / k4–k6
   // against 28 / 18), mean BER 0.055 against 0.079, every unattacked MRMS ≤ 0.048 % with the budget; the price
   // is embedding time (bunny00: up to 4 rounds). Session 13: 0.6 recovers 55 of 72 (BER 0.045, agreement
-  // 0.308), and 61 with a band of 48 (HeightOptions::components, whose note says why it is not the default yet).
-  double target_agreement = 0.45;
+  // 0.308), and 61 with a band of 48 (HeightOptions::components); the pair is the default since session 14
+  // (with partition.min_claim_share 0.025: 61 of 72, BER 0.036, agreement 0.365; README "Session 14").
+  double target_agreement = 0.6;
   // Distortion budget of those extra rounds (% of the diagonal, MRMS against the input; 0 = none): once the
   // payload is read, a round whose marked mesh exceeds it ends the rounds, and such a state is kept only if it
   // reads fewer wrong bits than every state within the budget (never for its agreement alone). The rounds to

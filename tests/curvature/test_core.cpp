@@ -205,24 +205,6 @@ TEST(CurvatureHierarchy, SameBitsAtOneThread) {
 
 // ---- band-limited large scales (SamplingOptions) ----------------------------------------------------------
 
-// Median and maximum of |T'_a − T'_b| / |T'_b| over the vertices, and how many differ at all.
-struct TensorGap {
-  double median = 0, max = 0;
-  std::size_t differing = 0;
-};
-TensorGap tensor_gap(const cv::CurvatureField& a, const cv::CurvatureField& b) {
-  std::vector<double> rel;
-  TensorGap g;
-  for (std::size_t v = 0; v < b.size(); ++v) {
-    if (!(b.area[v] > 0)) continue;
-    rel.push_back((a.tensor[v] - b.tensor[v]).norm() / b.tensor[v].norm());
-    g.differing += a.tensor[v] != b.tensor[v];
-  }
-  std::sort(rel.begin(), rel.end());
-  if (!rel.empty()) g.median = rel[rel.size() / 2], g.max = rel.back();
-  return g;
-}
-
 TEST(CurvatureSampling, ExactWhereNotWorthIt) {
   const Mesh m = surface(syn::Shape::torus, 3000, syn::Sampling::jittered);
   const Topology t = Topology::build(m);
