@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <tbb/parallel_for.h>
 
+#include <cstdio>
 #include <iostream>
 
 namespace umbi::app {
@@ -245,7 +246,20 @@ int run_embed(const WatermarkCmd& c) {
   const auto e = watermark::embed(loaded.mesh, watermark_key(p), payload, cmd_options(p));
   save_mesh(c.out, e.mesh);
   std::cout << c.in << ": " << loaded.mesh.nv() << " vertices, seeds=" << e.seeds << " patches=" << e.patches
-            << " rounds=" << e.rounds << "\n";
+            << " rounds=" << e.rounds << " (kept) of " << e.round_ber.size() - 1 << " (run)";
+  if (e.strength_retries > 0)
+    std::cout << " strength=" << engine::format_number(e.strength) << " (after " << e.strength_retries
+              << " embedding(s) again over watermark.max_mrms)";
+  std::cout << "\n";
+  // The blind reading before each round (round 0: the unmarked input) and of the last state: where the rounds'
+  // time went, and why the kept one was kept (lowest BER, then highest agreement within watermark.max_mrms).
+  std::cout << "readings ber/agreement:";
+  for (std::size_t r = 0; r < e.round_ber.size(); ++r) {
+    char agreement[32];
+    std::snprintf(agreement, sizeof agreement, "%.3f", e.round_agreement[r]);
+    std::cout << ' ' << engine::format_number(e.round_ber[r]) << '/' << agreement;
+  }
+  std::cout << "\n";
   print_detection(e.check, payload);
   std::cout << "mrms=" << engine::format_number(e.mrms_percent) << "% hausdorff=" << engine::format_number(e.hausdorff_percent)
             << "% max_displacement=" << engine::format_number(e.max_displacement_percent) << "% (of the diagonal) ber="

@@ -27,6 +27,12 @@ std::vector<ParamSpec> watermark_params() {
        "floor of the cell width, times the band's rms coefficient: each triplet uses the largest power of two of cells (2..cells) that wide (0: always `cells`)", 0.0, 10.0, {}},
       {"watermark.target_agreement", Kind::number, d.target_agreement,
        "embedding rounds go on until the blind detector reads the payload with this mean patch agreement (0: first exact reading)", 0.0, 1.0, {}},
+      {"watermark.target_patience", Kind::integer, static_cast<long long>(d.target_patience),
+       "rounds after the first exact reading that may pass without a better reading before the rounds stop (-1: no limit)", -1.0, 1000.0, {}},
+      {"watermark.budget_retries", Kind::integer, static_cast<long long>(d.budget_retries),
+       "embeddings again at strength x retry_factor while the result is over watermark.max_mrms (0: none)", 0.0, 20.0, {}},
+      {"watermark.retry_factor", Kind::number, d.retry_strength_factor,
+       "strength factor of each budget retry (watermark.budget_retries)", 0.05, 1.0, {}},
       {"watermark.max_mrms", Kind::number, d.max_mrms_percent,
        "distortion budget (MRMS, % of the diagonal) of the rounds that only raise the agreement (watermark.target_agreement; 0: none)", 0.0, 100.0, {}},
       {"watermark.strength", Kind::number, d.mark.strength,
@@ -91,6 +97,9 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.mark.strength = p.number("watermark.strength");
   o.mark.step = p.number("watermark.step");
   o.target_agreement = p.number("watermark.target_agreement");
+  o.target_patience = static_cast<int>(p.integer("watermark.target_patience"));
+  o.budget_retries = static_cast<int>(p.integer("watermark.budget_retries"));
+  o.retry_strength_factor = p.number("watermark.retry_factor");
   o.max_mrms_percent = p.number("watermark.max_mrms");
   o.mark.corner_guard = p.number("watermark.corner_guard");
   o.mark.edge_guard = p.number("watermark.edge_guard");

@@ -495,7 +495,8 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
   return out;
 }
 
-Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o) {
+namespace {
+Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o) {
   if (static_cast<int>(payload.size()) != o.payload_bits)
     throw std::invalid_argument("watermark::embed: payload has " + std::to_string(payload.size()) + " bits, payload_bits is " +
                                 std::to_string(o.payload_bits));
@@ -527,6 +528,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   // The distortion of the current state when the budget check measured it, and of the state kept: the final
   // report reuses it instead of measuring the same mesh again (a METRO pass each way).
   std::optional<metrics::DistanceResult> cur_dist, best_dist;
+  int stale = 0;  // rounds since the best state, once the payload has been read (target_patience)
   for (int round = 0;; ++round) {
     const Detection d = read_payload(c.mesh, s, key, o, &payload);
     e.round_ber.push_back(d.ber);
@@ -537,7 +539,10 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     cur_dist.reset();
     if (round > 0 && read_before && o.target_agreement > 0 && o.max_mrms_percent > 0) cur_dist = metrics::surface_distance(input, cur);
     const bool over_budget = cur_dist && cur_dist->rms_diag > o.max_mrms_percent;
-    if (round > 0 && (d.ber < best_ber || (d.ber == best_ber && d.agreement > best_agreement && !over_budget))) {
+    const bool better = round > 0 && (d.ber < best_ber || (d.ber == best_ber && d.agreement > best_agreement && !over_budget));
+    if (!better && best_ber == 0) ++stale;
+    if (better) {
+      stale = 0;
       best_ber = d.ber;
       best_agreement = d.agreement;
       best_V = cur.V;
@@ -546,7 +551,8 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
       e.rounds = round;
     }
     // Stop once the blind detector reads the payload from a marked mesh (with the agreement asked for).
-    if ((round > 0 && d.recovered && d.agreement >= o.target_agreement) || over_budget || round == o.rounds) {
+    if ((round > 0 && d.recovered && d.agreement >= o.target_agreement) || over_budget || round == o.rounds ||
+        (o.target_patience >= 0 && stale > o.target_patience)) {
       cur.V = best_V;
       break;
     }
@@ -581,6 +587,26 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   double mx = 0;
   for (std::size_t v = 0; v < input.nv(); ++v) mx = std::max(mx, (e.mesh.V[v] - input.V[v]).norm());
   e.max_displacement_percent = 100.0 * mx / dist.diag;
+  return e;
+}
+}  // namespace
+
+Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o) {
+  Embedding e = embed_once(input, key, payload, o);
+  e.strength = o.mark.strength;
+  // Over the budget (budget_retries): again from the input with a smaller margin. The detector does not need
+  // the strength (it reads cells, whose widths the step fixes), so this stays blind. Kept: the first embedding
+  // read exactly within the budget, else the least distorted one read exactly, else the first.
+  WatermarkOptions r = o;
+  int retries = 0;
+  while (retries < o.budget_retries && o.max_mrms_percent > 0 && e.mrms_percent > o.max_mrms_percent) {
+    ++retries;
+    r.mark.strength *= o.retry_strength_factor;
+    Embedding t = embed_once(input, key, payload, r);
+    t.strength = r.mark.strength;
+    if (t.check.ber == 0 && (e.check.ber > 0 || t.mrms_percent < e.mrms_percent)) e = std::move(t);
+  }
+  e.strength_retries = retries;
   return e;
 }
 

@@ -179,6 +179,18 @@ struct WatermarkOptions {
   // reads fewer wrong bits than every state within the budget (never for its agreement alone). The rounds to
   // the first exact reading are not limited: reading the payload comes before the aim.
   double max_mrms_percent = 0.05;
+  // Embeddings again from the input, each with mark.strength × retry_strength_factor, when the one returned
+  // is over max_mrms_percent (0: none). The margin is the embedder's alone — the detector reads the cells — so
+  // a mesh whose first exact reading is over the budget (fandisk, 0.066 %) can be read within it at a smaller
+  // margin; the first one read within the budget is returned (else the least distorted one read exactly).
+  int budget_retries = 2;
+  double retry_strength_factor = 0.7;
+  // Rounds after the first exact reading that may pass without a better reading (lower BER, or the same BER
+  // with a higher agreement within the budget) before the rounds stop; −1 = no limit (the target, the budget or
+  // `rounds` ends them). A round re-embeds into the patches the detector finds on the current state, whose
+  // seeds the previous round moved; once they have moved for the worse, later rounds rarely come back
+  // (bunny00, key 0x5eed: agreement 0.480 after round 1, then 0.197, 0.395, 0.214 until the budget).
+  int target_patience = -1;
   // Least squares: at the embedder's own uv 10 % of the triplets are read wrong on Head, against 16 % with
   // the interpolation (the mesh is not much finer than the lattice: 312 vertices a patch for 561 points).
   Transfer transfer = Transfer::kLeastSquares;
@@ -304,6 +316,8 @@ struct Embedding {
   // it, in its own canonical order — bit for bit what detect(mesh) reads.
   Detection check;
   int seeds = 0, patches = 0;       // of the first round (on the original)
+  double strength = 1;              // mark.strength of the embedding returned (WatermarkOptions::budget_retries)
+  int strength_retries = 0;         // embeddings run again at a smaller strength
   // Distortion against the input (engine metrics, METRO), % of the input's bounding-box diagonal.
   double mrms_percent = 0, hausdorff_percent = 0, max_displacement_percent = 0;
 };

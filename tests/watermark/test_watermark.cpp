@@ -202,6 +202,7 @@ TEST_F(BlindRoundTrip, AgreementRoundsStopAtTheDistortionBudget) {
   watermark::WatermarkOptions o = first;
   o.target_agreement = 0.999;
   o.max_mrms_percent = 1e-6;
+  o.budget_retries = 0;  // the rounds' own stop (the retries are BudgetRetriesLowerTheStrengthOnlyOverTheBudget)
   const auto eb = watermark::embed(*original_, key_, *payload_, o);
   EXPECT_EQ(eb.rounds, e0.rounds);
   EXPECT_EQ(eb.round_ber, e0.round_ber);
@@ -211,6 +212,66 @@ TEST_F(BlindRoundTrip, AgreementRoundsStopAtTheDistortionBudget) {
   const auto ef = watermark::embed(*original_, key_, *payload_, o);
   EXPECT_EQ(ef.round_ber.size(), static_cast<std::size_t>(o.rounds + 1));
   EXPECT_EQ(ef.check.ber, 0.0);  // the best-read state is still one that reads the payload
+}
+
+// budget_retries: over the budget the embedding is run again at a smaller strength, and the one kept is read
+// exactly and no more distorted than the first; within the budget nothing is run again (the same mesh).
+TEST_F(BlindRoundTrip, BudgetRetriesLowerTheStrengthOnlyOverTheBudget) {
+  watermark::WatermarkOptions o = *options_;
+  o.target_agreement = 0;  // one exact reading per embedding: fast
+  o.budget_retries = 0;
+  const auto e0 = watermark::embed(*original_, key_, *payload_, o);
+  ASSERT_EQ(e0.check.ber, 0.0);
+  o.budget_retries = 2;
+  o.max_mrms_percent = 1.01 * e0.mrms_percent;
+  const auto within = watermark::embed(*original_, key_, *payload_, o);
+  EXPECT_EQ(within.strength_retries, 0);
+  EXPECT_EQ(within.mesh.V, e0.mesh.V);
+  o.max_mrms_percent = 1e-6;  // nothing meets it: both retries run
+  const auto over = watermark::embed(*original_, key_, *payload_, o);
+  EXPECT_EQ(over.strength_retries, 2);
+  EXPECT_EQ(over.check.ber, 0.0);
+  EXPECT_LE(over.mrms_percent, e0.mrms_percent);
+  EXPECT_TRUE(over.strength == 1.0 || std::abs(over.strength - 0.7) < 1e-12 || std::abs(over.strength - 0.49) < 1e-12);
+  const auto d = watermark::detect(over.mesh, key_, *options_, payload_);
+  EXPECT_TRUE(d.recovered);
+  std::printf("budget retries: strength %.2f, MRMS %.4f %% against %.4f %% at strength 1\n", over.strength, over.mrms_percent,
+              e0.mrms_percent);
+}
+
+// target_patience 0 stops the rounds at the first reading, after the payload has been read, that is no better
+// than the best so far: the same rounds as without a limit up to there (a prefix of its readings), and the
+// state kept is the best of that prefix.
+TEST_F(BlindRoundTrip, PatienceStopsAtTheFirstRoundThatReadsNoBetter) {
+  watermark::WatermarkOptions o = *options_;
+  o.target_agreement = 0.999;  // never reached: only the patience (or the round cap) ends the rounds
+  o.max_mrms_percent = 0;
+  o.rounds = 8;
+  const auto all = watermark::embed(*original_, key_, *payload_, o);
+  o.target_patience = 0;
+  const auto ep = watermark::embed(*original_, key_, *payload_, o);
+  ASSERT_EQ(ep.check.ber, 0.0);
+  ASSERT_LE(ep.round_ber.size(), all.round_ber.size());
+  for (std::size_t r = 0; r < ep.round_ber.size(); ++r) {
+    EXPECT_EQ(ep.round_ber[r], all.round_ber[r]) << "reading " << r;
+    EXPECT_EQ(ep.round_agreement[r], all.round_agreement[r]) << "reading " << r;
+  }
+  const std::size_t last = ep.round_ber.size() - 1;
+  std::size_t first_read = 0;
+  for (std::size_t r = 1; r <= last && first_read == 0; ++r)
+    if (ep.round_ber[r] == 0) first_read = r;
+  ASSERT_GT(first_read, 0u);
+  // Every reading from the first exact one to the kept state improved the agreement; the last one did not.
+  for (std::size_t r = first_read + 1; r <= static_cast<std::size_t>(ep.rounds); ++r) {
+    EXPECT_EQ(ep.round_ber[r], 0.0);
+    EXPECT_GT(ep.round_agreement[r], ep.round_agreement[r - 1]);
+  }
+  if (static_cast<int>(last) < o.rounds) {
+    EXPECT_EQ(last, static_cast<std::size_t>(ep.rounds) + 1);
+    EXPECT_TRUE(ep.round_ber[last] > 0 || ep.round_agreement[last] <= ep.round_agreement[ep.rounds]);
+  }
+  std::printf("patience 0: %zu of %d rounds, kept round %d (agreement %.3f); without it kept round %d (%.3f)\n", last,
+              o.rounds, ep.rounds, ep.check.agreement, all.rounds, all.check.agreement);
 }
 
 // The reading the embedder's rounds stop on is the blind detector's, bit for bit: detect() on the returned mesh
