@@ -90,7 +90,7 @@ struct PartitionOptions {
   // Drop a curved triangle whose claim (step 3) covers less than this share of its own circle patch's area: the
   // sliver of two Voronoi vertices close together (four near-cocircular seeds), whose few faces it keeps or
   // loses to its neighbours by margins rounding decides; its faces are merged again without it (dimensionless;
-  // seeds at a circle's centre-spread give ~0.15–0.25; 0 keeps all, the chapter's construction, whose Euler
+  // a typical claim is 0.13–0.20 of its circle patch; 0 keeps all, the chapter's construction, whose Euler
   // count 2k − 4 + 4g a dropped sliver breaks). The watermark sets it (watermark.hpp).
   double min_claim_share = 0.0;
   // Cut each circle patch exactly at its geodesic circle (harmonic_clipped_disk_map), centred at the Voronoi

@@ -34,7 +34,7 @@ std::vector<ParamSpec> watermark_params() {
       {"watermark.retry_factor", Kind::number, d.retry_strength_factor,
        "strength factor of each budget retry (watermark.budget_retries)", 0.05, 1.0, {}},
       {"watermark.max_mrms", Kind::number, d.max_mrms_percent,
-       "distortion budget (MRMS, % of the diagonal) of the rounds that only raise the agreement (watermark.target_agreement; 0: none)", 0.0, 100.0, {}},
+       "distortion budget (MRMS, % of the diagonal) of the rounds that only raise the agreement (watermark.target_agreement) and of the embedding (watermark.budget_retries; 0: none)", 0.0, 100.0, {}},
       {"watermark.strength", Kind::number, d.mark.strength,
        "margin: the median is moved at least strength half-cells inside its cell (1 = the cell's centre)", 1e-6, 1.0, {}},
       {"watermark.corner_guard", Kind::number, d.mark.corner_guard,
