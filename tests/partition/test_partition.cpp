@@ -227,7 +227,7 @@ TEST(Partition, SliverClaimsAreDroppedAndOnlyThey) {
   const std::string path = shared("bunny-libigl.off");
   if (path.empty()) GTEST_SKIP() << "bunny-libigl.off not found";
   // Random vertices, unlike farthest points, leave near-cocircular quadruples (farthest points leave none here).
-  Case a, b;
+  Case a;
   a.m = load_mesh(path).mesh;
   a.t = Topology::build(a.m);
   Rng rng(2);
@@ -235,8 +235,7 @@ TEST(Partition, SliverClaimsAreDroppedAndOnlyThey) {
   part::PartitionOptions o;
   a.p = part::partition(a.m, a.t, a.seeds, o);
   o.min_claim_share = 0.025;
-  b.m = a.m;
-  b.p = part::partition(a.m, a.t, a.seeds, o);
+  const part::Partition b = part::partition(a.m, a.t, a.seeds, o);
   const auto area = [&](const std::vector<int>& faces) {
     double s = 0;
     for (int f : faces) s += face_area(a.m, f);
@@ -244,8 +243,9 @@ TEST(Partition, SliverClaimsAreDroppedAndOnlyThey) {
   };
   // The claim's share of the circle patch (the circle map: `circle` beside a triangle map).
   const auto share = [&](const part::Patch& P) { return area(P.claimed) / area((P.triangle_map ? P.circle : P.disk).faces); };
-  std::set<std::array<int, 3>> kept;
-  for (const auto& P : b.p.patches) {
+  std::set<std::array<int, 3>> kept, before;
+  for (const auto& P : a.p.patches) before.insert(P.seeds);
+  for (const auto& P : b.patches) {
     kept.insert(P.seeds);
     EXPECT_GE(share(P), o.min_claim_share);
   }
@@ -260,23 +260,19 @@ TEST(Partition, SliverClaimsAreDroppedAndOnlyThey) {
       EXPECT_FALSE(kept.count(P.seeds)) << "a sliver of " << r << " of its circle was kept";
     }
   }
-  for (const auto& P : b.p.patches) {
-    bool found = false;
-    for (const auto& Q : a.p.patches) found |= Q.seeds == P.seeds;
-    EXPECT_TRUE(found) << "the rule made a patch";
-  }
+  for (const auto& s : kept) EXPECT_TRUE(before.count(s)) << "the rule made a patch";
   std::printf("bunny-libigl, 30 random seeds (%zu with the virtual ones): %zu patches, %d of them slivers; with the "
               "rule %zu patches, %d dropped as slivers\n", a.p.seeds.size(), a.p.patches.size(), small,
-              b.p.patches.size(), b.p.sliver_patches);
+              b.patches.size(), b.sliver_patches);
   EXPECT_GE(small, 1);  // a sliver that kept faces without the rule
-  EXPECT_GE(b.p.sliver_patches, small);
+  EXPECT_GE(b.sliver_patches, small);
   EXPECT_EQ(a.p.sliver_patches, 0);
-  ASSERT_EQ(b.p.seeds.size(), a.p.seeds.size());
+  ASSERT_EQ(b.seeds.size(), a.p.seeds.size());
   for (std::size_t i = 0; i < a.p.seeds.size(); ++i) {
-    EXPECT_EQ(b.p.seeds[i].face, a.p.seeds[i].face) << "seed " << i;
-    EXPECT_EQ(b.p.seeds[i].barycentric, a.p.seeds[i].barycentric) << "seed " << i;
+    EXPECT_EQ(b.seeds[i].face, a.p.seeds[i].face) << "seed " << i;
+    EXPECT_EQ(b.seeds[i].barycentric, a.p.seeds[i].barycentric) << "seed " << i;
   }
-  EXPECT_EQ(b.p.unassigned_faces, a.p.unassigned_faces);
+  EXPECT_EQ(b.unassigned_faces, a.p.unassigned_faces);
 }
 
 TEST(Partition, HorseEveryHarmonicMapBijectiveAndFullCoverage) {
