@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
     else if (k == "cover") o.partition.cover_radius_percent = v;
     else if (k == "soft") o.soft_votes = v != 0;
     else if (k == "fairsteps") o.sync_fairing.steps = static_cast<int>(v);
+    else if (k == "fairpasses") o.sync_fairing.passes = static_cast<int>(v);
     else if (k == "lambda") o.sync_smoothing.lambda = v;
     else if (k == "mu") o.sync_smoothing.taubin_mu = v;
     else if (k == "candmin") o.features.select.candidate_min_percent = v;

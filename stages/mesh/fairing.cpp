@@ -15,24 +15,31 @@ namespace {
 Mesh fair(const Mesh& m, const FairingOptions& o) {
   const auto n = static_cast<Eigen::Index>(m.nv());
   // A sinusoid of wavenumber k is an eigenfunction of the Laplace–Beltrami operator with eigenvalue k², so
-  // each step multiplies it by 1/(1 + τk²); `steps` of them halve it at k0 = 2π/wavelength when
-  // (1 + τ k0²)^steps = 2.
+  // each step multiplies it by 1/(1 + τk²) and one pass of `steps` of them by f = (1 + τk²)^−steps; the
+  // `passes` together keep 1 − (1 − f)^passes (FairingOptions::passes), which is 1/2 at k0 = 2π/wavelength
+  // when f(k0) = 1 − 2^(−1/passes) (one pass: (1 + τ k0²)^steps = 2).
   const double lambda = o.wavelength_percent / 100 * principal_diagonal(m);
   const double k0 = 2 * std::numbers::pi / lambda;
-  const double tau = (std::pow(2.0, 1.0 / o.steps) - 1) / (k0 * k0);
+  const double f0 = 1 - std::pow(2.0, -1.0 / o.passes);
+  const double tau = (std::pow(1 / f0, 1.0 / o.steps) - 1) / (k0 * k0);
   const CotanLaplacian op = cotan_laplacian(m);
   const Eigen::VectorXd& mass = op.mass;
   Eigen::SparseMatrix<double> A = tau * op.stiffness;
   for (Eigen::Index v = 0; v < n; ++v) A.coeffRef(v, v) += mass[v];
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
   if (ldlt.info() != Eigen::Success) throw std::runtime_error("implicit_fairing: sparse factorisation failed");
-  Eigen::MatrixXd X(n, 3);
-  for (Eigen::Index v = 0; v < n; ++v) X.row(v) = m.V[static_cast<std::size_t>(v)].transpose();
-  for (int s = 0; s < o.steps; ++s) {
-    const Eigen::MatrixXd rhs = mass.asDiagonal() * X;  // a temporary: the solve permutes its right-hand side into X
-    X = ldlt.solve(rhs);
-    if (ldlt.info() != Eigen::Success) throw std::runtime_error("implicit_fairing: sparse solve failed");
-  }
+  Eigen::MatrixXd X0(n, 3);
+  for (Eigen::Index v = 0; v < n; ++v) X0.row(v) = m.V[static_cast<std::size_t>(v)].transpose();
+  auto pass = [&](Eigen::MatrixXd X) {
+    for (int s = 0; s < o.steps; ++s) {
+      const Eigen::MatrixXd rhs = mass.asDiagonal() * X;  // a temporary: the solve permutes its right-hand side into X
+      X = ldlt.solve(rhs);
+      if (ldlt.info() != Eigen::Success) throw std::runtime_error("implicit_fairing: sparse solve failed");
+    }
+    return X;
+  };
+  Eigen::MatrixXd X = pass(X0);
+  for (int p = 1; p < o.passes; ++p) X += pass(X0 - X);
   Mesh out = m;
   for (Eigen::Index v = 0; v < n; ++v) out.V[static_cast<std::size_t>(v)] = X.row(v).transpose();
   return out;
@@ -74,6 +81,7 @@ Mesh implicit_fairing(const Mesh& m, const FairingOptions& o) {
   if (!(o.wavelength_percent >= 0) || !std::isfinite(o.wavelength_percent))
     throw std::invalid_argument("implicit_fairing: wavelength_percent must be a finite number >= 0");
   if (o.steps < 1) throw std::invalid_argument("implicit_fairing: steps must be >= 1");
+  if (o.passes < 1) throw std::invalid_argument("implicit_fairing: passes must be >= 1");
   if (o.wavelength_percent == 0 || m.nv() == 0) return m;
   // Solved in the canonical order (mesh.hpp), so the result does not depend on the vertex and face order of
   // the input, rounding included (the `reorder` attack changes no bit of the watermark).

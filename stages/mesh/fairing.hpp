@@ -27,6 +27,14 @@ struct FairingOptions {
   // sinusoidal bump of this wavelength by 1/2 (longer ones less, shorter ones more). 0 = no fairing.
   double wavelength_percent = 0;
   int steps = 4;  // backward-Euler steps (≥ 1): the more, the sharper the cut-off, at the same half-wavelength
+  // Residual passes (≥ 1), Tukey's "twicing" generalised: pass p adds the fairing F of what the previous passes
+  // left, y_p = y_{p−1} + F(x − y_{p−1}), so a mode that one pass keeps by a factor f is kept by 1 − (1 − f)^p.
+  // The heat flow shrinks a thin limb of radius ρ like a mode of wavenumber 1/ρ (a cylinder's coordinates are
+  // Laplace–Beltrami eigenfunctions with eigenvalue 1/ρ²): with one pass at 5 % of the diagonal a limb of
+  // radius 2.5 % loses 7 % of its radius, with two passes (at the same half-wavelength, below) under 2 %, while
+  // the short wavelengths are still damped. τ is set so that the passes together halve `wavelength_percent`.
+  // Same factorisation for every pass: only back-substitutions are added. 1 = plain implicit fairing.
+  int passes = 1;
 };
 
 // The faired copy of m (same connectivity and vertex order). Deterministic: one sparse LDLᵀ factorisation,

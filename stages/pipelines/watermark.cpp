@@ -87,11 +87,10 @@ engine::PipelineDecl watermark_pipeline() {
   p.nodes.push_back({.name = "att_smooth",
                      .inputs = {"attack"},
                      .scope = engine::kAttack,
-                     .params = {"watermark.sync_smoothing", "watermark.sync_fairing"},
+                     .params = sync_surface_keys(),
                      .run = engine::typed([](const NodeContext& c, const NodeInputs& in) {
                        watermark::WatermarkOptions o;  // λ, μ and the fairing steps: the scheme's
-                       o.sync_smoothing.iterations = static_cast<int>(c.params.integer("watermark.sync_smoothing"));
-                       o.sync_fairing.wavelength_percent = c.params.number("watermark.sync_fairing");
+                       set_sync_surface_options(c.params, o);
                        return watermark::sync_surface(in.get<attacks::AttackResult>("attack").mesh, o);
                      }),
                      .cost = 0.5});

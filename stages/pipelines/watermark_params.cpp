@@ -49,6 +49,8 @@ std::vector<ParamSpec> watermark_params() {
        "Taubin iterations of the copy the seeds and partition are computed on (0: the mesh itself)", 0.0, 10000.0, {}},
       {"watermark.sync_fairing", Kind::number, d.sync_fairing.wavelength_percent,
        "instead of the Taubin copy (when > 0): implicit fairing halving this wavelength, % of the diagonal", 0.0, 100.0, {}},
+      {"watermark.sync_fairing_passes", Kind::integer, static_cast<long long>(d.sync_fairing.passes),
+       "residual passes of that fairing (2: twicing, which shrinks thin parts far less; 1: plain)", 1.0, 10.0, {}},
       {"watermark.partition_fairing", Kind::number, d.partition_fairing.wavelength_percent,
        "partition and maps on an implicitly faired copy halving this wavelength, % of the diagonal (0: on the seeds' copy)", 0.0, 100.0, {}},
       {"watermark.iterations", Kind::integer, static_cast<long long>(d.mark.iterations),
@@ -83,6 +85,16 @@ std::vector<ParamSpec> watermark_params() {
   };
 }
 
+std::vector<std::string> sync_surface_keys() {
+  return {"watermark.sync_smoothing", "watermark.sync_fairing", "watermark.sync_fairing_passes"};
+}
+
+void set_sync_surface_options(const engine::ParamSet& p, watermark::WatermarkOptions& o) {
+  o.sync_smoothing.iterations = static_cast<int>(p.integer("watermark.sync_smoothing"));
+  o.sync_fairing.wavelength_percent = p.number("watermark.sync_fairing");
+  o.sync_fairing.passes = static_cast<int>(p.integer("watermark.sync_fairing_passes"));
+}
+
 watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   watermark::WatermarkOptions o;
   o.payload_bits = static_cast<int>(p.integer("watermark.bits"));
@@ -107,8 +119,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.transfer_bending = p.number("watermark.transfer_bending");
   o.transfer_iterations = static_cast<int>(p.integer("watermark.transfer_iterations"));
   if (o.transfer_iterations < 1) throw std::invalid_argument("watermark.transfer_iterations must be >= 1");
-  o.sync_smoothing.iterations = static_cast<int>(p.integer("watermark.sync_smoothing"));
-  o.sync_fairing.wavelength_percent = p.number("watermark.sync_fairing");
+  set_sync_surface_options(p, o);
   o.partition_fairing.wavelength_percent = p.number("watermark.partition_fairing");
   o.mark.iterations = static_cast<int>(p.integer("watermark.iterations"));
   o.rounds = static_cast<int>(p.integer("watermark.rounds"));

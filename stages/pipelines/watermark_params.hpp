@@ -5,6 +5,7 @@
 #include "watermark/watermark.hpp"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace umbi::app {
@@ -14,6 +15,10 @@ std::vector<engine::ParamSpec> watermark_params();
 // Options of the scheme from a parameter set holding watermark_params(); `features` is left at its defaults —
 // set it with umbilic_options() where the umbilic keys are declared (the detector gets its seeds from nodes).
 watermark::WatermarkOptions watermark_options(const engine::ParamSet& p);
+// The keys the synchronisation copy (watermark::sync_surface) depends on, and sets them on `o`: the pipeline's
+// node that smooths the attacked mesh declares exactly these, and watermark_options() reads them the same way.
+std::vector<std::string> sync_surface_keys();
+void set_sync_surface_options(const engine::ParamSet& p, watermark::WatermarkOptions& o);
 // The key (watermark.key, any text) and the payload (watermark.payload in hex, or drawn from the key when "").
 std::uint64_t watermark_key(const engine::ParamSet& p);
 std::vector<std::uint8_t> watermark_payload(const engine::ParamSet& p);

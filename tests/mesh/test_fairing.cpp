@@ -45,6 +45,41 @@ TEST(Fairing, SphereShrinksByTheHeatFlowFactor) {
   EXPECT_NEAR(hi, expected, 0.02 * (1 - expected));
 }
 
+TEST(Fairing, ResidualPassesKeepOneMinusTheMissingPartToThePower) {
+  // Pass p adds the fairing of what the earlier passes left (FairingOptions::passes), so the sphere's coordinate
+  // mode, kept by f = (1 + 2τ/R²)^−steps by one pass, is kept by 1 − (1 − f)^passes, with τ set so that the
+  // passes together halve the given wavelength: f(k0) = 1 − 2^(−1/passes). At the same half-wavelength two
+  // passes shrink the sphere (a mode longer than the cut-off, like a thin limb) several times less than one.
+  const Mesh m = sphere(10000);
+  const double diag = principal_diagonal(m), R = 1.0;
+  double shrink[4] = {};
+  for (int passes : {1, 2, 3}) {
+    FairingOptions o;
+    o.wavelength_percent = 40;
+    o.steps = 4;
+    o.passes = passes;
+    const Mesh f = implicit_fairing(m, o);
+    const double k0 = 2 * std::numbers::pi / (o.wavelength_percent / 100 * diag);
+    const double f0 = 1 - std::pow(2.0, -1.0 / passes);
+    const double tau = (std::pow(1 / f0, 1.0 / o.steps) - 1) / (k0 * k0);
+    const double one = 1 / std::pow(1 + 2 * tau / (R * R), o.steps);
+    const double expected = R * (1 - std::pow(1 - one, passes));
+    double lo = 1e9, hi = 0;
+    for (const Vec3& p : f.V) lo = std::min(lo, p.norm()), hi = std::max(hi, p.norm());
+    std::printf("passes %d: expected radius %.6f, faired %.6f .. %.6f\n", passes, expected, lo, hi);
+    // The discretisation error is ~1.6e-4 of R whatever the passes: 0.2 % of one pass's shrink, 3.5 % of three's.
+    EXPECT_NEAR(lo, expected, 0.04 * (1 - expected));
+    EXPECT_NEAR(hi, expected, 0.04 * (1 - expected));
+    shrink[passes] = 1 - 0.5 * (lo + hi);
+  }
+  EXPECT_LT(shrink[2], 0.5 * shrink[1]);
+  EXPECT_LT(shrink[3], shrink[2]);
+  FairingOptions bad;
+  bad.wavelength_percent = 5;
+  bad.passes = 0;
+  EXPECT_THROW(implicit_fairing(m, bad), std::invalid_argument);
+}
+
 TEST(Fairing, ResamplingTheSameSurfaceGivesTheSameFairedSurface) {
   // A midpoint subdivision moves no point of the surface; the faired copies must agree at the original vertices
   // (V' keeps the original vertices first) far better than the uniform Taubin sweeps, whose reach is a number
