@@ -1,5 +1,7 @@
 #include "mesh/fairing.hpp"
 
+#include "mesh/topology.hpp"
+
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
@@ -23,7 +25,13 @@ Mesh fair(const Mesh& m, const FairingOptions& o) {
   const double f0 = 1 - std::pow(2.0, -1.0 / o.passes);
   const double tau = (std::pow(1 / f0, 1.0 / o.steps) - 1) / (k0 * k0);
   const CotanLaplacian op = cotan_laplacian(m);
-  const Eigen::VectorXd& mass = op.mass;
+  Eigen::VectorXd mass = op.mass;
+  if (o.pin_boundary) {
+    const Topology t = Topology::build(m);
+    for (std::size_t e = 0; e < t.num_edges(); ++e)
+      if (t.is_boundary_edge(e))
+        for (const int v : t.edges[e]) mass[v] = op.mass[v] * 1e8;
+  }
   Eigen::SparseMatrix<double> A = tau * op.stiffness;
   for (Eigen::Index v = 0; v < n; ++v) A.coeffRef(v, v) += mass[v];
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);

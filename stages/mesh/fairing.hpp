@@ -35,6 +35,11 @@ struct FairingOptions {
   // the short wavelengths are still damped. τ is set so that the passes together halve `wavelength_percent`.
   // Same factorisation for every pass: only back-substitutions are added. 1 = plain implicit fairing.
   int passes = 1;
+  // Keep the boundary vertices where they are (a Dirichlet condition; as a mass 1e8 times theirs, which keeps the
+  // system symmetric). Free, the boundary of a cropped surface shrinks like a curve under curvature flow and
+  // drags the surface beside it over a whole wavelength; pinned, only the interior is smoothed. No effect on a
+  // closed mesh.
+  bool pin_boundary = false;
 };
 
 // The faired copy of m (same connectivity and vertex order). Deterministic: one sparse LDLᵀ factorisation,

@@ -86,8 +86,13 @@ struct WatermarkOptions {
   // ... or, when its wavelength is > 0, by implicit fairing (mesh/fairing.hpp), which replaces the Taubin
   // sweeps: their reach is a number of edges, so a re-sampled copy of the same surface (midpoint subdivision
   // of Head: not one point moved) was smoothed less and gave other seeds (median 0.68 % of the diagonal away,
-  // 21 of 24 patches lost); the fairing damps one surface wavelength whatever the sampling.
-  FairingOptions sync_fairing;
+  // 21 of 24 patches lost); the fairing damps one surface wavelength whatever the sampling. Its boundary is
+  // pinned: a cropping's border would otherwise move the copy over a whole wavelength.
+  FairingOptions sync_fairing = [] {
+    FairingOptions f;
+    f.pin_boundary = true;
+    return f;
+  }();
   // The partition and its harmonic maps on an implicitly faired copy (when its wavelength is > 0), the seeds
   // still on the copy above: the mark's own wavelengths (band 30–126 over a patch: 2.5–5 % of the diagonal)
   // are longer than the Taubin copy's reach, so that copy still sees the mark, and the maps slide under it.

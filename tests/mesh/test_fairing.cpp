@@ -2,6 +2,7 @@
 // subdivision is the same surface), of the vertex order, and of a similarity.
 #include "attacks/attacks.hpp"
 #include "mesh/fairing.hpp"
+#include "mesh/topology.hpp"
 #include "synthetic/synthetic.hpp"
 #include "../common/reorder.hpp"
 #include "../common/surfaces.hpp"
@@ -78,6 +79,53 @@ TEST(Fairing, ResidualPassesKeepOneMinusTheMissingPartToThePower) {
   bad.wavelength_percent = 5;
   bad.passes = 0;
   EXPECT_THROW(implicit_fairing(m, bad), std::invalid_argument);
+}
+
+TEST(Fairing, PinnedBoundaryStaysAndOnlyThere) {
+  // A cropped blob: its border vertices stay where they are (the 1e8 mass leaves them ~1e-8 of the interior's
+  // motion), the interior is still smoothed, and the pin confines the border's pull on the surface: beside the
+  // border the free fairing moves the surface more than far from it, the pinned one less. On a closed mesh the
+  // option changes no bit.
+  const Mesh closed = umbi::testing::analytic_surface(synthetic::Shape::blob, 5000, synthetic::Sampling::regular);
+  attacks::CroppingOptions co;
+  co.strength = 20;
+  const Mesh m = attacks::cropping(closed, co, 7).mesh;
+  const Topology t = Topology::build(m);
+  std::vector<char> border(m.nv(), 0);
+  for (std::size_t e = 0; e < t.num_edges(); ++e)
+    if (t.is_boundary_edge(e)) border[t.edges[e][0]] = border[t.edges[e][1]] = 1;
+  FairingOptions o;
+  o.wavelength_percent = 10;
+  o.passes = 2;
+  const Mesh free_ = implicit_fairing(m, o);
+  o.pin_boundary = true;
+  const Mesh pinned = implicit_fairing(m, o);
+  double border_max = 0, interior = 0;
+  std::size_t nb = 0;
+  for (std::size_t v = 0; v < m.nv(); ++v) {
+    if (border[v]) {
+      border_max = std::max(border_max, (pinned.V[v] - m.V[v]).norm());
+      ++nb;
+    }
+  }
+  interior = rms_displacement(pinned, m, m.nv());
+  const double free_border = [&] {
+    double s = 0;
+    for (std::size_t v = 0; v < m.nv(); ++v)
+      if (border[v]) s += (free_.V[v] - m.V[v]).squaredNorm();
+    return std::sqrt(s / static_cast<double>(nb));
+  }();
+  std::printf("cropped blob: %zu border vertices; pinned: border max %.3e, rms %.3e; free: border rms %.3e\n", nb, border_max,
+              interior, free_border);
+  ASSERT_GT(nb, 20u);
+  EXPECT_GT(interior, 1e-4 * principal_diagonal(m));
+  EXPECT_LT(border_max, 1e-6 * interior);
+  EXPECT_GT(free_border, interior);  // free, the border moves more than the surface on average
+  o.passes = 1;
+  const Mesh a = implicit_fairing(closed, o);
+  o.pin_boundary = false;
+  const Mesh b = implicit_fairing(closed, o);
+  EXPECT_EQ(a.V, b.V);
 }
 
 TEST(Fairing, ResamplingTheSameSurfaceGivesTheSameFairedSurface) {
