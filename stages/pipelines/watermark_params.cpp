@@ -68,6 +68,8 @@ std::vector<ParamSpec> watermark_params() {
        "alternative seed sets the detector also reads (each the selection with one seed out or one near miss in; 0: none)", 0.0, 1000.0, {}},
       {"watermark.residual_fairing", Kind::number, d.residual_fairing.wavelength_percent,
        "heights read from a copy faired at this wavelength, % of the diagonal, instead of from each patch's plane (0: the plane)", 0.0, 100.0, {}},
+      {"watermark.residual_fairing_pin", Kind::boolean, d.residual_fairing.pin_boundary,
+       "that copy keeps the mesh's boundary vertices in place (a cropped border does not shrink into the heights)", {}, {}, {}},
       {"partition.circle_margin", Kind::number, d.partition.circle_margin,
        "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
       {"partition.cover_radius", Kind::number, d.partition.cover_radius_percent,
@@ -128,6 +130,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.soft_votes = p.boolean("watermark.soft_votes");
   o.hypotheses = static_cast<int>(p.integer("watermark.hypotheses"));
   o.residual_fairing.wavelength_percent = p.number("watermark.residual_fairing");
+  o.residual_fairing.pin_boundary = p.boolean("watermark.residual_fairing_pin");
   o.partition.circle_margin = p.number("partition.circle_margin");
   o.partition.cover_radius_percent = p.number("partition.cover_radius");
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));
