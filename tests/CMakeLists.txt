@@ -25,3 +25,11 @@ foreach(area engine mesh synthetic attacks metrics curvature umbilics geodesic p
     add_subdirectory(${area})
   endif()
 endforeach()
+# Every shipped config passes the strict intake (an unread or misspelt key is an error with line:col), so none
+# a user starts from fails at its first line after a parameter is renamed. No data needed: `validate` only
+# builds the grid.
+file(GLOB _umbi_configs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/configs/*.yaml")
+foreach(_cfg ${_umbi_configs})
+  get_filename_component(_name ${_cfg} NAME_WE)
+  add_test(NAME ShippedConfig.${_name} COMMAND umbibatch validate ${_cfg})
+endforeach()
