@@ -100,7 +100,7 @@ TEST(Fairing, PinnedBoundaryStaysAndOnlyThere) {
   const Mesh free_ = implicit_fairing(m, o);
   o.pin_boundary = true;
   const Mesh pinned = implicit_fairing(m, o);
-  double border_max = 0, interior = 0;
+  double border_max = 0;
   std::size_t nb = 0;
   for (std::size_t v = 0; v < m.nv(); ++v) {
     if (border[v]) {
@@ -108,7 +108,7 @@ TEST(Fairing, PinnedBoundaryStaysAndOnlyThere) {
       ++nb;
     }
   }
-  interior = rms_displacement(pinned, m, m.nv());
+  const double moved = rms_displacement(pinned, m, m.nv());  // over every vertex
   const double free_border = [&] {
     double s = 0;
     for (std::size_t v = 0; v < m.nv(); ++v)
@@ -116,11 +116,11 @@ TEST(Fairing, PinnedBoundaryStaysAndOnlyThere) {
     return std::sqrt(s / static_cast<double>(nb));
   }();
   std::printf("cropped blob: %zu border vertices; pinned: border max %.3e, rms %.3e; free: border rms %.3e\n", nb, border_max,
-              interior, free_border);
+              moved, free_border);
   ASSERT_GT(nb, 20u);
-  EXPECT_GT(interior, 1e-4 * principal_diagonal(m));
-  EXPECT_LT(border_max, 1e-6 * interior);
-  EXPECT_GT(free_border, interior);  // free, the border moves more than the surface on average
+  EXPECT_GT(moved, 1e-4 * principal_diagonal(m));
+  EXPECT_LT(border_max, 1e-6 * moved);
+  EXPECT_GT(free_border, moved);  // free, the border moves more than the surface on average
   o.passes = 1;
   const Mesh a = implicit_fairing(closed, o);
   o.pin_boundary = false;
