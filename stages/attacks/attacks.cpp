@@ -84,9 +84,7 @@ AttackResult smoothing(const Mesh& m, const SmoothingOptions& o) {
   const Topology t = Topology::build(m);
   // Boundary vertices (on an edge with a single face) stay fixed: the umbrella operator would otherwise pull
   // each rim inward along the surface and the attack would double as a crop.
-  std::vector<char> fixed(m.nv(), 0);
-  for (std::size_t e = 0; e < t.num_edges(); ++e)
-    if (t.is_boundary_edge(e)) fixed[t.edges[e][0]] = fixed[t.edges[e][1]] = 1;
+  const std::vector<char> fixed = t.boundary_vertices();
   std::vector<Vec3> a = m.V, b(m.nv());
   for (int it = 0; it < o.iterations; ++it) {
     umbrella_step(a, b, t, fixed, o.lambda);

@@ -27,10 +27,9 @@ Mesh fair(const Mesh& m, const FairingOptions& o) {
   const CotanLaplacian op = cotan_laplacian(m);
   Eigen::VectorXd mass = op.mass;
   if (o.pin_boundary) {
-    const Topology t = Topology::build(m);
-    for (std::size_t e = 0; e < t.num_edges(); ++e)
-      if (t.is_boundary_edge(e))
-        for (const int v : t.edges[e]) mass[v] = op.mass[v] * 1e8;
+    const std::vector<char> border = Topology::build(m).boundary_vertices();
+    for (Eigen::Index v = 0; v < n; ++v)
+      if (border[static_cast<std::size_t>(v)]) mass[v] = op.mass[v] * 1e8;
   }
   Eigen::SparseMatrix<double> A = tau * op.stiffness;
   for (Eigen::Index v = 0; v < n; ++v) A.coeffRef(v, v) += mass[v];

@@ -6,6 +6,13 @@
 
 namespace umbi {
 
+std::vector<char> Topology::boundary_vertices() const {
+  std::vector<char> on(vv_offset.empty() ? 0 : vv_offset.size() - 1, 0);
+  for (std::size_t e = 0; e < num_edges(); ++e)
+    if (is_boundary_edge(e)) on[edges[e][0]] = on[edges[e][1]] = 1;
+  return on;
+}
+
 Topology Topology::build(const Mesh& m) {
   Topology t;
   const int nv = static_cast<int>(m.nv());

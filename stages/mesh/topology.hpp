@@ -29,6 +29,8 @@ struct Topology {
   bool is_boundary_edge(std::size_t e) const { return edge_faces[e][0] < 0 || edge_faces[e][1] < 0; }
   // Neighbour range of vertex v: vv[vv_offset[v] .. vv_offset[v+1]).
   int valence(int v) const { return vv_offset[v + 1] - vv_offset[v]; }
+  // Per vertex: 1 where it ends an edge with a single face (the mesh's boundary), else 0.
+  std::vector<char> boundary_vertices() const;
 };
 
 // Signed dihedral angle β(e) of an interior edge: the angle between the normals of its two faces, positive

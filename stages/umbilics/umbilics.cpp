@@ -366,9 +366,7 @@ ScaleUmbilics detect_at_scale(const Mesh& m, const Topology& t, const curvature:
     const int u = m.F[f][(k + 2) % 3], v = m.F[f][k], w = m.F[f][(k + 1) % 3];
     return wrap_2pi(ang[slot(v, u)] - ang[slot(v, w)]);
   };
-  std::vector<char> on_boundary(m.nv(), 0);
-  for (std::size_t e = 0; e < t.num_edges(); ++e)
-    if (t.is_boundary_edge(e)) on_boundary[t.edges[e][0]] = on_boundary[t.edges[e][1]] = 1;
+  const std::vector<char> on_boundary = t.boundary_vertices();
   {
     std::vector<double> corner_sum(m.nv(), 0.0);
     for (std::size_t f = 0; f < m.nf(); ++f)

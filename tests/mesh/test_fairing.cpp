@@ -90,10 +90,7 @@ TEST(Fairing, PinnedBoundaryStaysAndOnlyThere) {
   attacks::CroppingOptions co;
   co.strength = 20;
   const Mesh m = attacks::cropping(closed, co, 7).mesh;
-  const Topology t = Topology::build(m);
-  std::vector<char> border(m.nv(), 0);
-  for (std::size_t e = 0; e < t.num_edges(); ++e)
-    if (t.is_boundary_edge(e)) border[t.edges[e][0]] = border[t.edges[e][1]] = 1;
+  const std::vector<char> border = Topology::build(m).boundary_vertices();
   FairingOptions o;
   o.wavelength_percent = 10;
   o.passes = 2;
