@@ -8,3 +8,6 @@ target_include_directories(study_sync PRIVATE ${CMAKE_SOURCE_DIR})
 # Per-patch re-alignment of the detector's lattices by a payload-blind criterion (mean |soft|).
 umbi_add_bench(study_align SOURCES study_align.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
 target_include_directories(study_align PRIVATE ${CMAKE_SOURCE_DIR})
+# Stability of the watermark's seeds (the detector's selection) under re-sampling and mild attacks, unmarked.
+umbi_add_bench(study_seeds SOURCES study_seeds.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
+target_include_directories(study_seeds PRIVATE ${CMAKE_SOURCE_DIR})

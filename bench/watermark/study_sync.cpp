@@ -12,6 +12,7 @@
 #include "mesh/io.hpp"
 #include "metrics/bvh.hpp"
 #include "metrics/metrics.hpp"
+#include "study_options.hpp"
 #include "watermark/watermark.hpp"
 
 #include <algorithm>
@@ -107,43 +108,8 @@ int main(int argc, char** argv) {
     const auto eq = a.find('=');
     const std::string k = a.substr(0, eq);
     const double v = std::atof(a.c_str() + eq + 1);
-    if (k == "level") o.level = static_cast<int>(v);
-    else if (k == "first") o.mark.first = static_cast<int>(v);
-    else if (k == "components") o.mark.components = static_cast<int>(v);
-    else if (k == "strength") o.mark.strength = v;
-    else if (k == "iterations") o.mark.iterations = static_cast<int>(v);
-    else if (k == "guard") o.mark.corner_guard = v;
-    else if (k == "rounds") o.rounds = static_cast<int>(v);
-    else if (k == "track") o.features.select.track_down = v != 0;
-    else if (k == "cells") o.mark.cells = static_cast<int>(v);
-    else if (k == "bits") o.payload_bits = static_cast<int>(v);
-    else if (k == "smooth") o.sync_smoothing.iterations = static_cast<int>(v);
-    else if (k == "fair") o.sync_fairing.wavelength_percent = v;
-    else if (k == "margin") o.partition.circle_margin = v;
-    else if (k == "clip") o.partition.clip_circles = v != 0;
-    else if (k == "cover") o.partition.cover_radius_percent = v;
-    else if (k == "soft") o.soft_votes = v != 0;
-    else if (k == "fairsteps") o.sync_fairing.steps = static_cast<int>(v);
-    else if (k == "fairpasses") o.sync_fairing.passes = static_cast<int>(v);
-    else if (k == "lambda") o.sync_smoothing.lambda = v;
-    else if (k == "mu") o.sync_smoothing.taubin_mu = v;
-    else if (k == "candmin") o.features.select.candidate_min_percent = v;
-    else if (k == "nms") o.features.select.nms_percent = v;
-    else if (k == "maxsel") o.features.select.max_selected = static_cast<int>(v);
-    else if (k == "votemin") o.features.select.vote_min_percent = v;
-    else if (k == "voteedges") o.features.select.vote_min_edges = v;
-    else if (k == "candedges") o.features.select.candidate_min_edges = v;
-    else if (k == "matchedges") o.features.select.match_edges = v;
-    else if (k == "edge") o.mark.edge_guard = v;
-    else if (k == "xfer") o.transfer_iterations = static_cast<int>(v);
-    else if (k == "ls") o.transfer = v != 0 ? watermark::Transfer::kLeastSquares : watermark::Transfer::kInterpolate;
-    else if (k == "refine") o.features.select.refine_edges = v;
-    else if (k == "agree") o.target_agreement = v;
-    else if (k == "step") o.mark.step = v;
-    else if (k == "bend") o.transfer_bending = v;
-    else if (k == "resid") o.residual_fairing.wavelength_percent = v;
-    else if (k == "subdiv") refine = static_cast<int>(v);
-    else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
+    if (k == "subdiv") refine = static_cast<int>(v);
+    else if (!study::set_watermark_option(o, k, v)) { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   const Mesh in = load_mesh(argv[1]).mesh;
   const auto c0 = canonical_order(in);
