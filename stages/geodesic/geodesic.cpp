@@ -268,42 +268,14 @@ Vec3 position(const Mesh& m, const SurfacePoint& p) {
   return (p.barycentric[o[0]] * m.V[F[o[0]]] + p.barycentric[o[1]] * m.V[F[o[1]]]) + p.barycentric[o[2]] * m.V[F[o[2]]];
 }
 
-Vec3 closest_point_on_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& q) {
-  // Voronoi regions of the triangle's features (Ericson, Real-Time Collision Detection §5.1.5).
-  const Vec3 ab = b - a, ac = c - a, ap = q - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
-  const Vec3 bp = q - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
-  const Vec3 cp = q - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
-  const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    return {1 - v, v, 0};
-  }
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    return {1 - w, 0, w};
-  }
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return {0, 1 - w, w};
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  const double v = vb * denom, w = vc * denom;
-  return {1 - v - w, v, w};
-}
-
 SurfacePoint closest_surface_point(const Mesh& m, const Vec3& q) {
   if (m.nf() == 0) throw std::invalid_argument("geodesic::closest_surface_point: mesh has no face");
   SurfacePoint best;
   double best_d2 = kInf;
   for (std::size_t f = 0; f < m.nf(); ++f) {
     const Vec3 &a = m.V[m.F[f][0]], &b = m.V[m.F[f][1]], &c = m.V[m.F[f][2]];
-    const Vec3 bc = closest_point_on_triangle(a, b, c, q);
+    Vec3 bc;
+    closest_point_on_triangle(q, a, b, c, &bc);
     const double d2q = (bc[0] * a + bc[1] * b + bc[2] * c - q).squaredNorm();
     if (d2q < best_d2) {
       best_d2 = d2q;

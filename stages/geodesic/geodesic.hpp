@@ -91,8 +91,6 @@ Vec3 position(const Mesh& m, const SurfacePoint& p);
 // Closest point of the mesh to q (brute force over all faces, O(F)); ties by lowest face index.
 // For mapping points given in 3D (e.g. from another sampling of the same shape) onto the mesh.
 SurfacePoint closest_surface_point(const Mesh& m, const Vec3& q);
-// Barycentric coordinates (w.r.t. a, b, c) of the point of triangle abc closest to q.
-Vec3 closest_point_on_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& q);
 
 enum class Method {
   fast_marching,     // circular-unfolding fast marching + edge relaxation (default; see above)

@@ -66,6 +66,12 @@ double mean_edge_length(const Mesh& m);
 // Area-weighted vertex normals, unit length (zero vector for isolated vertices).
 std::vector<Vec3> vertex_normals(const Mesh& m);
 
+// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection §5.1.5: Voronoi regions
+// of the vertices, then the edges, then the interior; a zero-area triangle gives the closest of its edges).
+// Writes the barycentric coordinates (wa, wb, wc) of the returned point when bary is given. Vertex regions
+// return the vertex bit-exactly.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3* bary = nullptr);
+
 // Reverses every face's orientation in place.
 void flip_orientation(Mesh& m);
 // Removes vertices that no face references; returns how many were removed. Face indices are remapped,

@@ -8,13 +8,6 @@ namespace umbi::metrics {
 
 namespace {
 
-Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b, double& s) {
-  const Vec3 ab = b - a;
-  const double l2 = ab.squaredNorm();
-  s = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return a + s * ab;
-}
-
 double box_distance2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
   double d2 = 0;
   for (int i = 0; i < 3; ++i) {
@@ -44,51 +37,6 @@ double box_entry(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, d
 constexpr int kStack = 128;
 
 }  // namespace
-
-Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3* bary) {
-  auto out = [&](const Vec3& q, double wa, double wb, double wc) {
-    if (bary) *bary = Vec3(wa, wb, wc);
-    return q;
-  };
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return out(a, 1, 0, 0);
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return out(b, 0, 1, 0);
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    return out(a + v * ab, 1 - v, v, 0);
-  }
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return out(c, 0, 0, 1);
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    return out(a + w * ac, 1 - w, 0, w);
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return out(b + w * (c - b), 0, 1 - w, w);
-  }
-  const double sum = va + vb + vc;
-  if (!(sum > 0) || !std::isfinite(sum)) {
-    // Degenerate (zero-area) triangle: the closest of its three edges.
-    double s0, s1, s2;
-    const Vec3 q0 = closest_on_segment(p, a, b, s0), q1 = closest_on_segment(p, b, c, s1),
-               q2 = closest_on_segment(p, c, a, s2);
-    const double e0 = (p - q0).squaredNorm(), e1 = (p - q1).squaredNorm(), e2 = (p - q2).squaredNorm();
-    if (e0 <= e1 && e0 <= e2) return out(q0, 1 - s0, s0, 0);
-    if (e1 <= e2) return out(q1, 0, 1 - s1, s1);
-    return out(q2, s2, 0, 1 - s2);
-  }
-  const double denom = 1.0 / sum;
-  const double v = vb * denom, w = vc * denom;
-  return out(a + ab * v + ac * w, 1 - v - w, v, w);
-}
 
 bool ray_triangle(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c, double tmin,
                   double tmax, double& t, Vec3& bary) {

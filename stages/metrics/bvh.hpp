@@ -11,11 +11,6 @@
 
 namespace umbi::metrics {
 
-// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection §5.1.5: Voronoi regions
-// of the vertices, then the edges, then the interior). Writes the barycentric coordinates (wa, wb, wc) of the
-// returned point when bary is given. Vertex regions return the vertex bit-exactly.
-Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, Vec3* bary = nullptr);
-
 // Ray o + t·d against triangle (a, b, c) (Möller–Trumbore, double-sided). On a hit with t in [tmin, tmax]
 // returns true and writes t and the barycentric coordinates (wa, wb, wc) of the hit point.
 bool ray_triangle(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c, double tmin,

@@ -118,7 +118,7 @@ Vec3 canonical_closest(const Mesh& m, const metrics::TriangleBVH& surface, const
   std::array<Vec3, 3> c{m.V[m.F[h.face][0]], m.V[m.F[h.face][1]], m.V[m.F[h.face][2]]};
   std::sort(c.begin(), c.end(), [](const Vec3& a, const Vec3& b) { return partition::position_less(a, b); });
   Vec3 bary;
-  const Vec3 x = metrics::closest_point_on_triangle(q, c[0], c[1], c[2], &bary);
+  const Vec3 x = closest_point_on_triangle(q, c[0], c[1], c[2], &bary);
   int zeros = 0;
   for (int k = 0; k < 3; ++k) zeros += bary[k] == 0.0;
   if (zeros == 0) return x;
