@@ -292,6 +292,33 @@ int main(int argc, char** argv) {
                 pb.empty() ? -1 : pb[pb.size() / 2]);
   };
   report("same seeds", s_same);
+  {
+    // Every partition seed of the marked mesh (umbilics and the virtual ones) carried over the same way, with
+    // no coverage round on the attacked mesh: the partition the embedder marked, rebuilt on the attacked
+    // surface. What it reads beyond "same seeds" is what the virtual seeds' placement loses.
+    std::vector<umbilics::Umbilic> all;
+    const metrics::TriangleBVH bvh(m1);
+    for (const auto& p : s0.partition.seeds) {
+      umbilics::Umbilic u;
+      u.position = geodesic::position(m0, p);
+      if (same_connectivity) {
+        u.triangle = p.face;
+        u.barycentric = p.barycentric;
+      } else {
+        const auto h = bvh.closest(u.position);
+        u.triangle = h.face;
+        u.barycentric = h.barycentric;
+        u.position = h.point;
+      }
+      all.push_back(u);
+    }
+    watermark::WatermarkOptions fixed = o;
+    fixed.partition.max_virtual_rounds = 0;
+    fixed.partition.cover_radius_percent = 0;
+    const auto s_all = watermark::synchronize(m1, t1, all, fixed);
+    compare("all seeds", *b, s0, s_all, id, o.mark.first);
+    report("all seeds", s_all);
+  }
   if (attacked) {
     // Per triplet: does the attack flip what the marked mesh's own lattices (same seeds) read, and how far does
     // the median move in cells (x = cells·t)? Split by whether the lattice rotation read changed. (m0 is the
