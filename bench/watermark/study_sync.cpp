@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -268,17 +269,19 @@ int main(int argc, char** argv) {
   }
   // The embedder's seeds on the attacked surface: as they are, or by their closest point where the attack
   // changed the connectivity (their faces and barycentric coordinates then refer to the attacked mesh).
-  std::vector<umbilics::Umbilic> S0_on_m1 = S0;
   const Topology t1 = same_connectivity ? t0 : Topology::build(m1);
-  if (!same_connectivity) {
-    const metrics::TriangleBVH bvh(m1);
-    for (auto& u : S0_on_m1) {
-      const auto h = bvh.closest(u.position);
+  const std::optional<metrics::TriangleBVH> bvh1 = same_connectivity ? std::nullopt : std::optional<metrics::TriangleBVH>(std::in_place, m1);
+  const auto carry_over = [&](umbilics::Umbilic u) {
+    if (bvh1) {
+      const auto h = bvh1->closest(u.position);
       u.triangle = h.face;
       u.barycentric = h.barycentric;
       u.position = h.point;
     }
-  }
+    return u;
+  };
+  std::vector<umbilics::Umbilic> S0_on_m1;
+  for (const auto& u : S0) S0_on_m1.push_back(carry_over(u));
   const auto s_same = watermark::synchronize(m1, t1, S0_on_m1, o);
   std::vector<int> id(s0.partition.seeds.size());
   for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<int>(i);
@@ -297,20 +300,12 @@ int main(int argc, char** argv) {
     // no coverage round on the attacked mesh: the partition the embedder marked, rebuilt on the attacked
     // surface. What it reads beyond "same seeds" is what the virtual seeds' placement loses.
     std::vector<umbilics::Umbilic> all;
-    const metrics::TriangleBVH bvh(m1);
     for (const auto& p : s0.partition.seeds) {
       umbilics::Umbilic u;
       u.position = geodesic::position(m0, p);
-      if (same_connectivity) {
-        u.triangle = p.face;
-        u.barycentric = p.barycentric;
-      } else {
-        const auto h = bvh.closest(u.position);
-        u.triangle = h.face;
-        u.barycentric = h.barycentric;
-        u.position = h.point;
-      }
-      all.push_back(u);
+      u.triangle = p.face;
+      u.barycentric = p.barycentric;
+      all.push_back(carry_over(u));
     }
     watermark::WatermarkOptions fixed = o;
     fixed.partition.max_virtual_rounds = 0;
