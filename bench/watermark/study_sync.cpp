@@ -96,14 +96,14 @@ void compare(const char* what, const spectral::SpectralBasis& b, const watermark
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P|mark+TYPE:S, TYPE noise|smoothing|quantization|decimation|subdivision|midpoint|cropping] [level=L first=F components=K strength=S iterations=I guard=G rounds=R]\n");
+    std::fprintf(stderr, "usage: study_sync MESH [mark|noise:P|mark+TYPE:S, TYPE noise|smoothing|quantization|decimation|subdivision|midpoint|cropping] [name=value...: study_options.hpp, subdiv=N]\n");
     return 2;
   }
   const std::string pert = argc > 2 ? argv[2] : "mark";
   watermark::WatermarkOptions o;
   int refine = 0;
   o.rounds = 1;
-  // Further arguments: name=value for level, first, components, strength, iterations, guard, rounds.
+  // Further arguments: name=value, the keys of study_options.hpp, and subdiv=N (below).
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     const auto eq = a.find('=');
