@@ -2,12 +2,19 @@
 // Wall clock and /proc/self memory figures shared by the plain-main benchmark programs.
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <string>
 
 namespace umbi::bench {
 
 inline double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+// CPU seconds of the whole process (all threads): against the wall time, how parallel a phase ran.
+inline double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // A "VmXXX:" field of /proc/self/status in kB (VmHWM = peak resident, VmRSS = current), −1 if absent.
 inline long status_kb(const char* key) {

@@ -4,6 +4,9 @@
 // the blind BER before each re-embedding round and the detector's final BER. Where the mark is lost (own
 // lattice, transfer, re-partition, seeds) is study_sync's business.
 // The basis is computed once per level (spectral::basis_for_level); the first embed pays for it, reported apart.
+// Before each mesh, one blind synchronisation of the unmarked mesh split into its phases (the embedder runs one
+// per round plus one; the detector one): seeds (smoothed copy, multi-scale curvature, selection), then the
+// partition, lattices and faired-copy references (watermark::synchronize) — where the embedding time goes.
 #include "bench/proc_stats.hpp"
 #include "mesh/io.hpp"
 #include "watermark/watermark.hpp"
@@ -45,5 +48,18 @@ int main(int argc, char** argv) {
     std::printf("  BER before each re-embedding round:");
     for (double b : e.round_ber) std::printf(" %.3f", b);
     std::printf("; detector: %zu patches, agreement %.3f, recovered %d\n", d.patches.size(), d.agreement, d.recovered ? 1 : 0);
+    {
+      const CanonicalMesh c = canonical_order(m);
+      const Topology topo = Topology::build(c.mesh);
+      double t0 = bench::now(), c0 = bench::cpu_now();
+      const auto seeds = watermark::sync_seeds(c.mesh, o);
+      const double ts = bench::now() - t0, cs = bench::cpu_now() - c0;
+      t0 = bench::now(), c0 = bench::cpu_now();
+      const auto s = watermark::synchronize(c.mesh, topo, seeds, o);
+      const double tp = bench::now() - t0, cp = bench::cpu_now() - c0;
+      std::printf("  one synchronisation of the unmarked mesh (the embedding ran %zu): seeds %.2f s wall / %.2f s CPU (%zu), "
+                  "partition + lattices + references %.2f s / %.2f s CPU (%zu patches)\n", e.round_ber.size(), ts, cs, seeds.size(), tp, cp,
+                  s.patches.size());
+    }
   }
 }

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCore>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cmath>
@@ -204,12 +205,17 @@ Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, c
   const remesh::RemeshOptions ro = lattice_options(o.level);
   Synchronized s;
   s.seeds = sets.front();
-  const Mesh ref = o.residual_fairing.wavelength_percent > 0 ? implicit_fairing(m, o.residual_fairing) : Mesh{};
+  // The faired copy the heights are read from does not depend on the partition: its factorisation (serial)
+  // runs beside the first partition (whose per-patch maps are parallel) instead of before it.
+  Mesh ref;
+  tbb::task_group faired;
+  if (o.residual_fairing.wavelength_percent > 0) faired.run([&] { ref = implicit_fairing(m, o.residual_fairing); });
   const auto add_references = [&](const partition::Partition& p) {
     if (ref.nv() > 0) append_references(ref, p, o.level, s.reference);
   };
   if (sets.size() == 1) {
     s.partition = partition::partition(geo, t, points_of(s.seeds), o.partition);
+    faired.wait();
     s.patches = remesh::remesh(m, s.partition, ro);
     add_references(s.partition);
     return s;
@@ -217,6 +223,7 @@ Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, c
   // The alternative sets differ from the first by one seed: most circle patches are bit-identical and reused.
   partition::PartitionCache cache;
   s.partition = partition::partition(geo, t, points_of(s.seeds), o.partition, cache);
+  faired.wait();
   s.patches = remesh::remesh(m, s.partition, ro);
   add_references(s.partition);
   std::map<PatchKey, int> pooled;
