@@ -12,9 +12,9 @@ datasets:
   - {name: Head, path: max-planck-remesh10k.obj}     # Max Planck head, shared collection
 attacks:
   - {type: none}
-  - {type: noise, strength: [0.01, 0.02, 0.05, 0.1, 0.15, 0.25]}
-  - {type: smoothing, iterations: [1, 2, 5, 10, 20, 50, 100], lambda: 0.1}
-  - {type: decimation, strength: [5, 10, 15, 20, 30, 50]}
+  - {type: noise, strength: [0.01, 0.02, 0.03, 0.04, 0.05, 0.1, 0.15, 0.25]}
+  - {type: smoothing, iterations: [1, 2, 3, 5, 10, 20, 50, 100], lambda: 0.1}
+  - {type: decimation, strength: [2, 3, 5, 10, 15, 20, 30, 50]}
   - {type: subdivision, iterations: [1], scheme: loop}
   - {type: rst}
   - {type: cropping, strength: [1, 5, 10, 20]}
