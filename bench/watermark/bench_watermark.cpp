@@ -4,7 +4,7 @@
 // the blind BER before each re-embedding round and the detector's final BER. Where the mark is lost (own
 // lattice, transfer, re-partition, seeds) is study_sync's business.
 // The basis is computed once per level (spectral::basis_for_level); the first embed pays for it, reported apart.
-// Before each mesh, one blind synchronisation of the unmarked mesh split into its phases (the embedder runs one
+// After each mesh, one blind synchronisation of the unmarked mesh split into its phases (the embedder runs one
 // per round plus one; the detector one): seeds (smoothed copy, multi-scale curvature, selection), then the
 // partition, lattices and faired-copy references (watermark::synchronize) — where the embedding time goes.
 #include "bench/proc_stats.hpp"
