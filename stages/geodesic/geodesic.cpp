@@ -275,8 +275,7 @@ SurfacePoint closest_surface_point(const Mesh& m, const Vec3& q) {
   for (std::size_t f = 0; f < m.nf(); ++f) {
     const Vec3 &a = m.V[m.F[f][0]], &b = m.V[m.F[f][1]], &c = m.V[m.F[f][2]];
     Vec3 bc;
-    closest_point_on_triangle(q, a, b, c, &bc);
-    const double d2q = (bc[0] * a + bc[1] * b + bc[2] * c - q).squaredNorm();
+    const double d2q = (closest_point_on_triangle(q, a, b, c, &bc) - q).squaredNorm();
     if (d2q < best_d2) {
       best_d2 = d2q;
       best.face = static_cast<int>(f);

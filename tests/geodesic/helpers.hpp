@@ -93,9 +93,7 @@ class FaceLocator {
   }
   double point_triangle_d2(const Vec3& q, int f) const {
     const Vec3 &a = m_.V[m_.F[f][0]], &b = m_.V[m_.F[f][1]], &c = m_.V[m_.F[f][2]];
-    Vec3 w;
-    closest_point_on_triangle(q, a, b, c, &w);
-    return (w[0] * a + w[1] * b + w[2] * c - q).squaredNorm();
+    return (closest_point_on_triangle(q, a, b, c) - q).squaredNorm();
   }
   const Mesh& m_;
   Vec3 lo_;
