@@ -11,3 +11,10 @@ target_include_directories(study_align PRIVATE ${CMAKE_SOURCE_DIR})
 # Stability of the watermark's seeds (the detector's selection) under re-sampling and mild attacks, unmarked.
 umbi_add_bench(study_seeds SOURCES study_seeds.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
 target_include_directories(study_seeds PRIVATE ${CMAKE_SOURCE_DIR})
+# An embedder that also writes into the patches the detector finds after an anticipated perturbation, tested
+# against held-out attacks (feasibility study).
+umbi_add_bench(study_anticipate SOURCES study_anticipate.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
+target_include_directories(study_anticipate PRIVATE ${CMAKE_SOURCE_DIR})
+# Prototype: one geodesic disk per seed, marked in rotation-invariant features, against the default scheme.
+umbi_add_bench(study_disks SOURCES study_disks.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
+target_include_directories(study_disks PRIVATE ${CMAKE_SOURCE_DIR})

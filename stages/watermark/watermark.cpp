@@ -429,9 +429,6 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
   if (!(bending >= 0) || !std::isfinite(bending)) throw std::invalid_argument("watermark::transfer: bending must be a finite number >= 0");
   if (marked.size() != s.patches.size()) throw std::invalid_argument("watermark::transfer: one marked lattice per patch expected");
   if (mode == Transfer::kInterpolate) return transfer_interpolate(m, s, marked, level);
-  // Tikhonov weight relative to the mean diagonal of BᵀB: small enough to reproduce the mark where the mesh
-  // resolves it, large enough that a vertex only weakly tied to the lattice (grazing normals) is not thrown.
-  constexpr double kRidge = 0.05;
   const Mesh lattice = remesh::regular_triangle(level);
   const auto normals = vertex_normals(m);
   // One row per lattice point of every patch: the point is the barycentric mix of three original vertices
@@ -468,6 +465,14 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
       rhs.push_back((marked[k][q] - L.V[q]).dot(ln[q]));
     }
   }
+  return transfer_rows(m, normals, rows, rhs, bending);
+}
+
+std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals, const std::vector<Eigen::Triplet<double>>& rows,
+                                const std::vector<double>& rhs, double bending) {
+  // Tikhonov weight relative to the mean diagonal of BᵀB: small enough to reproduce the mark where the mesh
+  // resolves it, large enough that a vertex only weakly tied to the lattice (grazing normals) is not thrown.
+  constexpr double kRidge = 0.05;
   const int nv = static_cast<int>(m.nv());
   Eigen::SparseMatrix<double> B(static_cast<Eigen::Index>(rhs.size()), nv);
   B.setFromTriplets(rows.begin(), rows.end());

@@ -45,6 +45,8 @@
 #include "watermark/height.hpp"
 #include "umbilics/umbilics.hpp"
 
+#include <Eigen/SparseCore>
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -336,6 +338,12 @@ Embedding embed(const Mesh& m, std::uint64_t key, const std::vector<std::uint8_t
 // WatermarkOptions::transfer_bending.
 std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level,
                            Transfer mode = Transfer::kInterpolate, double bending = 0.0);
+// The least-squares core of kLeastSquares: row r of `rows` (entries (r, vertex, weight)) says that moving the
+// vertices along their `normals` by δ moves a surface point along its own normal by Σ weight·δ, which must
+// equal rhs[r]; solved with the thin-plate term `bending` and a small ridge, as above. For patches sampled
+// otherwise than by transfer()'s lattices.
+std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals, const std::vector<Eigen::Triplet<double>>& rows,
+                                const std::vector<double>& rhs, double bending);
 
 // The key of a user-given string (CLI --key): hash_string, so any text is a key.
 std::uint64_t key_from_string(const std::string& key);
