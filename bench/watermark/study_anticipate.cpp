@@ -26,15 +26,6 @@ using namespace umbi;
 
 namespace {
 
-attacks::AttackOptions parse_attack(const std::string& s) {
-  attacks::AttackOptions a;
-  const auto colon = s.find(':');
-  a.type = s.substr(0, colon);
-  a.strength = colon == std::string::npos ? 0.0 : std::atof(s.c_str() + colon + 1);
-  if (a.type == "midpoint") a.type = "subdivision", a.scheme = "midpoint";
-  return a;
-}
-
 std::vector<std::string> split(const std::string& s, char c) {
   std::vector<std::string> out;
   std::size_t b = 0;
@@ -84,18 +75,12 @@ int main(int argc, char** argv) {
   watermark::WatermarkOptions o;
   std::vector<std::string> tests;
   int joint_rounds = 1;
-  for (int i = 3; i < argc; ++i) {
-    const std::string s = argv[i];
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) {
-      tests.push_back(s);
-      continue;
-    }
-    const std::string k = s.substr(0, eq);
-    const double v = std::atof(s.c_str() + eq + 1);
-    if (k == "joint") joint_rounds = static_cast<int>(v);
-    else if (!study::set_watermark_option(o, k, v)) { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
-  }
+  if (!study::parse_arguments(argc, argv, 3, o, tests, [&](const std::string& k, double v) {
+        if (k != "joint") return false;
+        joint_rounds = static_cast<int>(v);
+        return true;
+      }))
+    return 2;
   const Mesh in = canonical_order(load_mesh(argv[1]).mesh).mesh;
   const std::uint64_t key = 7;
   const auto payload = watermark::default_payload(key, o.payload_bits);
@@ -113,7 +98,7 @@ int main(int argc, char** argv) {
     watermark::Synchronized s = watermark::synchronize(joint, t, watermark::sync_seeds(joint, o), o);
     const std::size_t own = s.patches.size();
     for (const auto& an : split(anticipate, ',')) {
-      const Mesh a = attacks::apply_attack(joint, parse_attack(an), 101).mesh;
+      const Mesh a = attacks::apply_attack(joint, study::parse_attack(an), 101).mesh;
       auto c = carried_back(joint, t, bvh, a, o);
       std::printf("  anticipated %s: %zu patches\n", an.c_str(), c.patches.size());
       append(s, std::move(c));
@@ -129,7 +114,7 @@ int main(int argc, char** argv) {
 
   std::printf("%-18s %22s %22s\n", "test attack", "plain BER/agree/patch", "joint BER/agree/patch");
   for (const auto& ts : tests) {
-    const auto a = parse_attack(ts);
+    const auto a = study::parse_attack(ts);
     const auto dp = watermark::detect(attacks::apply_attack(plain, a, 11).mesh, key, o, &payload);
     const auto dj = watermark::detect(attacks::apply_attack(joint, a, 11).mesh, key, o, &payload);
     std::printf("%-18s %8.3f %6.3f %6zu %8.3f %6.3f %6zu\n", ts.c_str(), dp.ber, dp.agreement, dp.patches.size(), dj.ber, dj.agreement,

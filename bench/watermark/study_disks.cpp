@@ -45,15 +45,16 @@ using namespace umbi;
 namespace {
 
 struct DiskOptions {
-  double radius_percent = 5;  // geodesic radius, % of the principal diagonal
+  // Defaults: the best variant of the README's session-18 table (R 8, 3 transfers a round, target 0.8).
+  double radius_percent = 8;  // geodesic radius, % of the principal diagonal
   int rings = 12, sectors = 48;
   int first_degree = 4;       // lowest Zernike degree read
   int features = 48;          // features read (⌊features/3⌋ triplets)
   double inner_guard = 0.3, rim_guard = 0.15;  // window: 0 below inner_guard·R, 0 at the rim
   int iterations = 10;
   int rounds = 10;
-  int transfers = 1;  // transfers per round (see main)
-  double target = 0.6;
+  int transfers = 3;  // transfers per round (see main)
+  double target = 0.8;
   double budget = 0.05;
   double strength = 1.0;
   double step = 0.5;          // cell width floor, × the features' rms (HeightOptions::step for the default scheme)
@@ -158,33 +159,12 @@ struct Sync {
   std::vector<Disk> disks;
 };
 
-int other_face(const Topology& t, int f, int k) {
-  const auto& ef = t.edge_faces[t.face_edges[f][k]];
-  return ef[0] == f ? ef[1] : ef[0];
-}
-
 Disk build_disk(const Mesh& geo, const Topology& t, const umbilics::Umbilic& u, double R, const DiskOptions& o) {
   Disk d;
   geodesic::GeodesicOptions go;
   go.max_distance = 1.5 * R;
   const auto f = geodesic::propagate(geo, t, {geodesic::SurfacePoint{u.triangle, u.barycentric}}, go);
-  std::vector<char> mark(geo.nf(), 0);
-  std::vector<int> comp{u.triangle}, stack{u.triangle};
-  mark[u.triangle] = 1;
-  while (!stack.empty()) {
-    const int g = stack.back();
-    stack.pop_back();
-    for (int k = 0; k < 3; ++k) {
-      const int h = other_face(t, g, k);
-      if (h < 0 || mark[h]) continue;
-      mark[h] = 1;
-      bool in = true;
-      for (int c = 0; c < 3; ++c) in = in && f.distance[geo.F[h][c]] <= R;
-      if (!in) continue;
-      comp.push_back(h);
-      stack.push_back(h);
-    }
-  }
+  const std::vector<int> comp = partition::faces_within(geo, t, f.distance, R, u.triangle);
   partition::DiskMap map = partition::harmonic_clipped_disk_map(geo, t, comp, f.distance, R);
   if (!map.bijective()) map = partition::harmonic_disk_map(geo, comp);
   if (!map.ok) return d;
@@ -343,15 +323,6 @@ std::vector<Vec3> embed_round(const Mesh& m, const Sync& s, const Basis& b, cons
   return watermark::transfer_rows(m, s.nm, rows, rhs, wo.transfer_bending);
 }
 
-attacks::AttackOptions parse_attack(const std::string& s) {
-  attacks::AttackOptions a;
-  const auto colon = s.find(':');
-  a.type = s.substr(0, colon);
-  a.strength = colon == std::string::npos ? 0.0 : std::atof(s.c_str() + colon + 1);
-  if (a.type == "midpoint") a.type = "subdivision", a.scheme = "midpoint";
-  return a;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -362,15 +333,7 @@ int main(int argc, char** argv) {
   watermark::WatermarkOptions wo;
   DiskOptions o;
   std::vector<std::string> tests;
-  for (int i = 2; i < argc; ++i) {
-    const std::string s = argv[i];
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) {
-      tests.push_back(s);
-      continue;
-    }
-    const std::string k = s.substr(0, eq);
-    const double v = std::atof(s.c_str() + eq + 1);
+  const bool args_ok = study::parse_arguments(argc, argv, 2, wo, tests, [&](const std::string& k, double v) {
     if (k == "R") o.radius_percent = v;
     else if (k == "rings") o.rings = static_cast<int>(v);
     else if (k == "sectors") o.sectors = static_cast<int>(v);
@@ -387,8 +350,10 @@ int main(int argc, char** argv) {
     else if (k == "dstep") o.step = v;
     else if (k == "dxfer") o.transfers = static_cast<int>(v);
     else if (k == "key") o.key = static_cast<std::uint64_t>(v);
-    else if (!study::set_watermark_option(wo, k, v)) { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
-  }
+    else return false;
+    return true;
+  });
+  if (!args_ok) return 2;
   const Mesh in = canonical_order(load_mesh(argv[1]).mesh).mesh;
   const std::uint64_t key = o.key;
   const auto payload = watermark::default_payload(key, wo.payload_bits);
@@ -434,7 +399,7 @@ int main(int argc, char** argv) {
   }
   std::printf("%-16s %24s %24s\n", "test attack", "disks BER/agree/n", "default BER/agree/n");
   for (const auto& ts : tests) {
-    const auto a = parse_attack(ts);
+    const auto a = study::parse_attack(ts);
     const Read dr = detect(attacks::apply_attack(best, a, 11).mesh, b, layout, wo, o, payload);
     std::printf("%-16s %10.3f %6.3f %5d", ts.c_str(), dr.ber, dr.agreement, dr.disks);
     if (o.plain) {

@@ -1,9 +1,14 @@
 #pragma once
-// The name=value keys the watermark study drivers (study_sync, study_seeds) share: each sets one field of
-// WatermarkOptions, so that every driver reads a variant the same way.
+// The name=value keys the watermark study drivers (study_sync, study_seeds, study_disks, study_anticipate)
+// share: each sets one field of WatermarkOptions, so that every driver reads a variant the same way; and their
+// attack and argument syntax.
 #include "watermark/watermark.hpp"
 
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace umbi::study {
 
@@ -48,6 +53,37 @@ inline bool set_watermark_option(watermark::WatermarkOptions& o, const std::stri
   else if (k == "bend") o.transfer_bending = v;
   else if (k == "resid") o.residual_fairing.wavelength_percent = v;
   else return false;
+  return true;
+}
+
+// "TYPE:S" → an attack of that type and strength ("midpoint": the 1-to-4 subdivision that keeps the surface).
+inline attacks::AttackOptions parse_attack(const std::string& s) {
+  attacks::AttackOptions a;
+  const auto colon = s.find(':');
+  a.type = s.substr(0, colon);
+  a.strength = colon == std::string::npos ? 0.0 : std::atof(s.c_str() + colon + 1);
+  if (a.type == "midpoint") a.type = "subdivision", a.scheme = "midpoint";
+  return a;
+}
+
+// Arguments argv[first..]: name=value pairs go to `own` (the driver's keys; false = not one of them) and then to
+// set_watermark_option, the others are appended to `plain`. False (after a message) on an unknown key.
+inline bool parse_arguments(int argc, char** argv, int first, watermark::WatermarkOptions& o, std::vector<std::string>& plain,
+                            const std::function<bool(const std::string&, double)>& own) {
+  for (int i = first; i < argc; ++i) {
+    const std::string s = argv[i];
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) {
+      plain.push_back(s);
+      continue;
+    }
+    const std::string k = s.substr(0, eq);
+    const double v = std::atof(s.c_str() + eq + 1);
+    if (!own(k, v) && !set_watermark_option(o, k, v)) {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      return false;
+    }
+  }
   return true;
 }
 

@@ -20,6 +20,32 @@ namespace umbi::partition {
 
 namespace geo = umbi::geodesic;
 
+// Faces inside the circle: every corner within R, connected to the centre's face through edges (depth first).
+std::vector<int> faces_within(const Mesh& m, const Topology& t, const std::vector<double>& distance, double R, int face) {
+  std::vector<char> mark(m.nf(), 0);
+  std::vector<int> comp{face}, stack{face};
+  mark[face] = 1;
+  auto inside = [&](int g) {
+    for (int k = 0; k < 3; ++k)
+      if (!(distance[m.F[g][k]] <= R)) return false;
+    return true;
+  };
+  while (!stack.empty()) {
+    const int g = stack.back();
+    stack.pop_back();
+    for (int k = 0; k < 3; ++k) {
+      const int e = t.face_edges[g][k];
+      const int h = t.edge_faces[e][0] == g ? t.edge_faces[e][1] : t.edge_faces[e][0];
+      if (h < 0 || mark[h]) continue;
+      mark[h] = 1;
+      if (!inside(h)) continue;
+      comp.push_back(h);
+      stack.push_back(h);
+    }
+  }
+  return comp;
+}
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -140,27 +166,8 @@ PatchWork build_patch(const Mesh& m, const Topology& t, const std::vector<geo::S
     // A little beyond R when the circle is clipped: the rim needs the distance at the first vertex outside.
     go.max_distance = o.clip_circles ? std::max(1.25 * R, R + 8 * mean_edge) : R;
     const geo::GeodesicField f = geo::propagate(m, t, {c}, go);
-    // Faces inside the circle, component of the centre's face.
-    std::vector<char> in(m.nf(), 0), mark(m.nf(), 0);
-    std::vector<int> comp{c.face}, stack{c.face};
-    mark[c.face] = 1;
-    auto inside = [&](int g) {
-      for (int k = 0; k < 3; ++k)
-        if (!(f.distance[m.F[g][k]] <= R)) return false;
-      return true;
-    };
-    while (!stack.empty()) {
-      const int g = stack.back();
-      stack.pop_back();
-      for (int k = 0; k < 3; ++k) {
-        const int h = other_face(t, g, k);
-        if (h < 0 || mark[h]) continue;
-        mark[h] = 1;
-        if (!inside(h)) continue;
-        comp.push_back(h);
-        stack.push_back(h);
-      }
-    }
+    const std::vector<int> comp = faces_within(m, t, f.distance, R, c.face);
+    std::vector<char> in(m.nf(), 0);
     for (int g : comp) in[g] = 1;
     bool seeds_in = true;
     for (int s : vv.seeds) seeds_in = seeds_in && in[seeds[s].face];

@@ -161,6 +161,11 @@ class PartitionCache {
 Partition partition(const Mesh& m, const Topology& t, const std::vector<geodesic::SurfacePoint>& seeds,
                     const PartitionOptions& o, PartitionCache& cache);
 
+// The faces of a geodesic disk: those with every corner at `distance` ≤ R (per-vertex distances from its centre,
+// e.g. a bounded geodesic::propagate), connected through edges to `face` (the centre's face, always included),
+// in depth-first order from it. The circle patches' faces (step 2 above) before islands are filled.
+std::vector<int> faces_within(const Mesh& m, const Topology& t, const std::vector<double>& distance, double R, int face);
+
 // Topology of one patch (faces given as mesh face indices): χ = V − E + F and boundary loops. A topological
 // disk has χ = 1 and one boundary loop.
 struct PatchTopology {
