@@ -5,7 +5,7 @@
 set -euo pipefail
 build=$1 log=$2; shift 2
 col=1
-for a in "$@"; do [[ $a == plain=1 ]] && col=5; done
+for a in "$@"; do [[ $a == plain=1 ]] && col=4; done
 T="noise:0.02 noise:0.05 smoothing:3 smoothing:10 decimation:10 decimation:30 subdivision:1 cropping:1 cropping:5 quantization:10"
 find_mesh() { IFS=: read -ra roots <<< "${UMBI_DATA:?set UMBI_DATA to the data roots}"; for r in "${roots[@]}"; do [[ -f $r/$1 ]] && { echo "$r/$1"; return; }; done; echo "no $1 under UMBI_DATA" >&2; exit 1; }
 : > "$log"
