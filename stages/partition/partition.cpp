@@ -20,32 +20,6 @@ namespace umbi::partition {
 
 namespace geo = umbi::geodesic;
 
-// Faces inside the circle: every corner within R, connected to the centre's face through edges (depth first).
-std::vector<int> faces_within(const Mesh& m, const Topology& t, const std::vector<double>& distance, double R, int face) {
-  std::vector<char> mark(m.nf(), 0);
-  std::vector<int> comp{face}, stack{face};
-  mark[face] = 1;
-  auto inside = [&](int g) {
-    for (int k = 0; k < 3; ++k)
-      if (!(distance[m.F[g][k]] <= R)) return false;
-    return true;
-  };
-  while (!stack.empty()) {
-    const int g = stack.back();
-    stack.pop_back();
-    for (int k = 0; k < 3; ++k) {
-      const int e = t.face_edges[g][k];
-      const int h = t.edge_faces[e][0] == g ? t.edge_faces[e][1] : t.edge_faces[e][0];
-      if (h < 0 || mark[h]) continue;
-      mark[h] = 1;
-      if (!inside(h)) continue;
-      comp.push_back(h);
-      stack.push_back(h);
-    }
-  }
-  return comp;
-}
-
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -281,6 +255,31 @@ struct Attempt {
 using PatchKey = std::tuple<int, int, int, int, double, int, double, double, double>;
 using PatchCache = std::map<PatchKey, PatchWork>;
 }  // namespace
+
+// Faces inside the circle: every corner within R, connected to the centre's face through edges (depth first).
+std::vector<int> faces_within(const Mesh& m, const Topology& t, const std::vector<double>& distance, double R, int face) {
+  std::vector<char> mark(m.nf(), 0);
+  std::vector<int> comp{face}, stack{face};
+  mark[face] = 1;
+  auto inside = [&](int g) {
+    for (int k = 0; k < 3; ++k)
+      if (!(distance[m.F[g][k]] <= R)) return false;
+    return true;
+  };
+  while (!stack.empty()) {
+    const int g = stack.back();
+    stack.pop_back();
+    for (int k = 0; k < 3; ++k) {
+      const int h = other_face(t, g, k);
+      if (h < 0 || mark[h]) continue;
+      mark[h] = 1;
+      if (!inside(h)) continue;
+      comp.push_back(h);
+      stack.push_back(h);
+    }
+  }
+  return comp;
+}
 
 struct PartitionCache::Impl {
   PatchCache patches;
