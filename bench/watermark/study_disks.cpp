@@ -37,6 +37,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -262,7 +263,9 @@ struct Read {
 
 Read detect(const Mesh& m, const Basis& b, const spectral::BitLayout& layout, const watermark::WatermarkOptions& wo, const DiskOptions& o,
             const std::vector<std::uint8_t>& payload, const Sync* given = nullptr) {
-  const Sync s = given ? *given : synchronise(m, wo, o);
+  std::optional<Sync> own;
+  if (!given) own = synchronise(m, wo, o);
+  const Sync& s = given ? *given : *own;
   std::vector<spectral::PatchVote> votes;
   for (const Disk& d : s.disks) {
     if (d.s.empty()) continue;

@@ -130,13 +130,8 @@ int main(int argc, char** argv) {
     for (std::size_t r = 0; r < e.round_ber.size(); ++r) std::printf(" %.3f/%.2f", e.round_ber[r], e.round_agreement[r]);
     std::printf("\n");
     m0 = e.mesh;
-    const std::string at = pert.substr(5);
-    const auto colon = at.find(':');
-    attacks::AttackOptions a;
-    a.type = at.substr(0, colon);
-    a.strength = colon == std::string::npos ? 0.0 : std::atof(at.c_str() + colon + 1);
     // "midpoint": 1-to-4 subdivision that keeps the surface exactly (only the sampling changes).
-    if (a.type == "midpoint") a.type = "subdivision", a.scheme = "midpoint";
+    const attacks::AttackOptions a = study::parse_attack(pert.substr(5));
     if (a.type != "noise" && a.type != "smoothing" && a.type != "quantization" && a.type != "decimation" && a.type != "subdivision" &&
         a.type != "cropping") {
       std::fprintf(stderr, "mark+TYPE: noise, smoothing, quantization, decimation, subdivision, midpoint or cropping\n");
