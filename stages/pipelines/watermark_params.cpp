@@ -70,6 +70,22 @@ std::vector<ParamSpec> watermark_params() {
        "heights read from a copy faired at this wavelength, % of the diagonal, instead of from each patch's plane (0: the plane)", 0.0, 100.0, {}},
       {"watermark.residual_fairing_pin", Kind::boolean, d.residual_fairing.pin_boundary,
        "that copy keeps the mesh's boundary vertices in place (a cropped border does not shrink into the heights)", {}, {}, {}},
+      {"watermark.patches", Kind::string, std::string(d.patches == watermark::Patches::kDisks ? "disks" : "triangles"),
+       "patches the mark is written in: triangles (the chapter's curved triangles of the geodesic Delaunay partition) or disks (one geodesic disk per seed, rotation-invariant Zernike features)",
+       {}, {}, {"triangles", "disks"}},
+      {"watermark.disk_radius", Kind::number, d.disks.radius_percent, "disks: geodesic radius, % of the diagonal", 0.5, 50.0, {}},
+      {"watermark.disk_rings", Kind::integer, static_cast<long long>(d.disks.rings), "disks: rings of the polar grid", 2.0, 256.0, {}},
+      {"watermark.disk_sectors", Kind::integer, static_cast<long long>(d.disks.sectors), "disks: sectors of the polar grid", 4.0, 1024.0, {}},
+      {"watermark.disk_first_degree", Kind::integer, static_cast<long long>(d.disks.first_degree),
+       "disks: lowest Zernike degree of the features (the lower ones are the disk's bowl and tilt)", 0.0, 200.0, {}},
+      {"watermark.disk_features", Kind::integer, static_cast<long long>(d.disks.features),
+       "disks: Zernike moduli read (features/3 triplets, at least 3 x watermark.bits)", 3.0, 3000.0, {}},
+      {"watermark.disk_step", Kind::number, d.disks.step, "disks: floor of the cell width, times the disk's rms feature", 0.0, 10.0, {}},
+      {"watermark.disk_inner_guard", Kind::number, d.disks.inner_guard,
+       "disks: no mark within this fraction of the radius from the seed, full from twice it", 0.0, 0.5, {}},
+      {"watermark.disk_rim_guard", Kind::number, d.disks.rim_guard, "disks: the mark fades to 0 over this fraction of the radius at the rim", 0.0, 0.5, {}},
+      {"watermark.disk_iterations", Kind::integer, static_cast<long long>(d.disks.iterations),
+       "disks: synthesis corrections per disk and transfer", 1.0, 1000.0, {}},
       {"partition.circle_margin", Kind::number, d.partition.circle_margin,
        "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
       {"partition.cover_radius", Kind::number, d.partition.cover_radius_percent,
@@ -131,6 +147,16 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.hypotheses = static_cast<int>(p.integer("watermark.hypotheses"));
   o.residual_fairing.wavelength_percent = p.number("watermark.residual_fairing");
   o.residual_fairing.pin_boundary = p.boolean("watermark.residual_fairing_pin");
+  o.patches = p.string("watermark.patches") == "disks" ? watermark::Patches::kDisks : watermark::Patches::kCurvedTriangles;
+  o.disks.radius_percent = p.number("watermark.disk_radius");
+  o.disks.rings = static_cast<int>(p.integer("watermark.disk_rings"));
+  o.disks.sectors = static_cast<int>(p.integer("watermark.disk_sectors"));
+  o.disks.first_degree = static_cast<int>(p.integer("watermark.disk_first_degree"));
+  o.disks.features = static_cast<int>(p.integer("watermark.disk_features"));
+  o.disks.step = p.number("watermark.disk_step");
+  o.disks.inner_guard = p.number("watermark.disk_inner_guard");
+  o.disks.rim_guard = p.number("watermark.disk_rim_guard");
+  o.disks.iterations = static_cast<int>(p.integer("watermark.disk_iterations"));
   o.partition.circle_margin = p.number("partition.circle_margin");
   o.partition.cover_radius_percent = p.number("partition.cover_radius");
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));

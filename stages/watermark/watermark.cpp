@@ -187,8 +187,32 @@ PatchKey patch_key(const partition::Partition& p, const partition::Patch& P) {
   return key;
 }
 
+// Patches::kDisks: one disk per seed of the (single) set on geo, and m's faired copy, built alongside.
+Synchronized synchronize_disks(const Mesh& m, const Topology& t, const Mesh& geo, const std::vector<std::vector<umbilics::Umbilic>>& sets,
+                               const WatermarkOptions& o) {
+  if (sets.size() != 1) throw std::invalid_argument("watermark: disks read one seed set (watermark.hypotheses must be 0)");
+  if (o.residual_fairing.wavelength_percent <= 0)
+    throw std::invalid_argument("watermark: disks read residual heights (watermark.residual_fairing must be > 0)");
+  Synchronized s;
+  s.seeds = sets.front();
+  tbb::task_group faired;
+  faired.run([&] {
+    s.faired = implicit_fairing(m, o.residual_fairing);
+    s.faired_normals = vertex_normals(s.faired);
+  });
+  const double radius = o.disks.radius_percent / 100 * principal_diagonal(m);
+  s.disks.resize(s.seeds.size());
+  tbb::parallel_for(std::size_t{0}, s.seeds.size(), [&](std::size_t i) {
+    s.disks[i] = build_disk(geo, t, s.seeds[i], radius, o.disks);
+    s.disks[i].seed = static_cast<int>(i);
+  });
+  faired.wait();
+  return s;
+}
+
 Synchronized synchronize_on(const Mesh& m, const Topology& t, const Mesh& geo, const std::vector<std::vector<umbilics::Umbilic>>& sets,
                             const WatermarkOptions& o) {
+  if (o.patches == Patches::kDisks) return synchronize_disks(m, t, geo, sets, o);
   const auto points_of = [&](const std::vector<umbilics::Umbilic>& seeds) {
     std::vector<geodesic::SurfacePoint> points;
     for (const auto& u : seeds) points.push_back({u.triangle, u.barycentric});
@@ -284,20 +308,37 @@ std::vector<std::uint8_t> weighted_majority(const std::vector<spectral::PatchVot
   return out;
 }
 
-Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, const WatermarkOptions& o,
-                       const std::vector<std::uint8_t>* expected) {
-  (void)m;  // the lattices in s already hold m's points
+namespace {
+
+// The disks' votes (Patches::kDisks): one patch per disk whose map exists.
+void read_disks(const Mesh& m, const Synchronized& s, std::uint64_t key, const WatermarkOptions& o, Detection& d,
+                std::vector<spectral::PatchVote>& votes) {
+  const DiskBasis basis(o.disks);
+  const auto layout = disk_layout(key, basis, o.payload_bits);
+  std::vector<const Disk*> disks;
+  for (const Disk& k : s.disks)
+    if (!k.samples.empty()) disks.push_back(&k);
+  d.patches.resize(disks.size());
+  votes.resize(disks.size());
+  tbb::parallel_for(std::size_t{0}, disks.size(), [&](std::size_t k) {
+    d.patches[k].seeds = {disks[k]->seed, -1, -1};
+    votes[k] = spectral::vote(read_disk(basis, disk_heights(m, s.faired, s.faired_normals, *disks[k]), o.mark), layout, o.payload_bits);
+    d.patches[k].bits = votes[k].bits;
+  });
+}
+
+// The curved triangles' votes: every patch of every seed set, once (the first set's, then those the
+// alternative sets add).
+void read_triangles(const Synchronized& s, std::uint64_t key, const WatermarkOptions& o, Detection& d,
+                    std::vector<spectral::PatchVote>& votes) {
   const auto basis = basis_of(o);
   const auto layout = height_layout(key, o.mark, o.payload_bits);
-  Detection d;
-  d.seeds = static_cast<int>(s.seeds.size());
-  // Every patch of every seed set, once: the first set's, then those the alternative sets add.
   const std::size_t n0 = s.patches.size(), n = n0 + s.alternative_patches.size();
   const auto lattice_of = [&](std::size_t k) -> const remesh::RemeshedPatch& {
     return k < n0 ? s.patches[k] : s.alternative_patches[k - n0];
   };
   d.patches.resize(n);
-  std::vector<spectral::PatchVote> votes(n);
+  votes.resize(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
       d.patches[k].seeds = lattice_of(k).seeds;
@@ -307,6 +348,20 @@ Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, 
       d.patches[k].bits = votes[k].bits;
     }
   });
+}
+
+}  // namespace
+
+Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, const WatermarkOptions& o,
+                       const std::vector<std::uint8_t>* expected) {
+  Detection d;
+  d.seeds = static_cast<int>(s.seeds.size());
+  std::vector<spectral::PatchVote> votes;
+  if (o.patches == Patches::kDisks)
+    read_disks(m, s, key, o, d, votes);
+  else
+    read_triangles(s, key, o, d, votes);  // the lattices in s already hold m's points
+  const std::size_t n = votes.size();
   // Each seed set decodes its own patches (weighted_majority); the set whose patches agree best with their
   // decoding is the reading (the first on ties). Pooling every set's patches into one vote was measured worse:
   // the wrong sets' patches (noise) outnumber the right ones and the plain first round of the vote drowns.
@@ -508,13 +563,33 @@ std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals,
 }
 
 namespace {
+// One transfer of the disks' marks (Patches::kDisks): each disk's grid displacement (mark_disk), then all of
+// them onto m's vertices along m's normals by the least-squares core of transfer() (transfer_rows).
+std::vector<Vec3> transfer_disks(const Mesh& m, const Synchronized& s, const DiskBasis& basis, const std::vector<std::uint8_t>& payload,
+                                 const spectral::BitLayout& layout, const WatermarkOptions& o) {
+  std::vector<std::vector<double>> delta(s.disks.size());
+  tbb::parallel_for(std::size_t{0}, s.disks.size(), [&](std::size_t k) {
+    if (!s.disks[k].samples.empty())
+      delta[k] = mark_disk(basis, disk_heights(m, s.faired, s.faired_normals, s.disks[k]), payload, layout, o.mark);
+  });
+  const std::vector<Vec3> normals = vertex_normals(m);
+  std::vector<Eigen::Triplet<double>> rows;
+  std::vector<double> rhs;
+  for (std::size_t k = 0; k < s.disks.size(); ++k)
+    if (!delta[k].empty()) disk_rows(s.disks[k], normals, delta[k], rows, rhs);
+  return transfer_rows(m, normals, rows, rhs, o.transfer_bending);
+}
+
 Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o) {
   if (static_cast<int>(payload.size()) != o.payload_bits)
     throw std::invalid_argument("watermark::embed: payload has " + std::to_string(payload.size()) + " bits, payload_bits is " +
                                 std::to_string(o.payload_bits));
   if (o.rounds < 1) throw std::invalid_argument("watermark::embed: rounds must be >= 1");
-  const auto basis = basis_of(o);
-  const auto layout = height_layout(key, o.mark, o.payload_bits);
+  const bool disks = o.patches == Patches::kDisks;
+  const auto basis = disks ? nullptr : basis_of(o);
+  const auto layout = disks ? spectral::BitLayout{} : height_layout(key, o.mark, o.payload_bits);
+  const DiskBasis disk_basis(o.disks);
+  const auto disk_bits = disks ? disk_layout(key, disk_basis, o.payload_bits) : spectral::BitLayout{};
   // Every round works on the current (marked) mesh in its own canonical order, exactly as detect() will read
   // it: the reading that decides the rounds is then the blind detector's, bit for bit, not one on the
   // unmarked input's vertex order (the mark moves vertices, and the order by position with them).
@@ -531,7 +606,8 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
   Embedding e;
   e.payload = payload;
   e.seeds = static_cast<int>(s.seeds.size());
-  e.patches = static_cast<int>(s.patches.size());
+  e.patches = static_cast<int>(disks ? std::count_if(s.disks.begin(), s.disks.end(), [](const Disk& d) { return !d.samples.empty(); })
+                                     : s.patches.size());
   // Each round re-embeds into the patches the detector finds, which can also overwrite a state it read well
   // (the seeds move again): the marked state the blind detector reads best is kept — lowest BER, then the
   // highest agreement (the margin left for an attack), then the earliest (the least distortion).
@@ -568,26 +644,35 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
       cur.V = best_V;
       break;
     }
-    // Embed into the patches the detector finds on the current mesh.
-    const auto mark_patches = [&](const Synchronized& on) {
-      std::vector<std::vector<Vec3>> marked(on.patches.size());
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, on.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k < r.end(); ++k)
-          marked[k] = embed_heights(*basis, on.patches[k].mesh, payload, layout, o.mark, patch_reference(on, k));
-      });
-      return marked;
-    };
+    // Embed into the patches the detector finds on the current mesh, then transfer_iterations − 1 more
+    // transfers into the same patches. The transfer reproduces the marked lattices only approximately
+    // (bunny00: 114 of 1248 triplets read wrong at the embedder's own uv, against 16 on the marked lattices):
+    // re-sample the moved mesh at the same uv (same partition and maps, or the same disks' grid samples), re-mark
+    // what it reads over its own faired copy and transfer the correction, along the moved mesh's normals.
+    // (s is re-synchronised below, so its lattices and faired copy can be replaced by the moved mesh's.)
     Mesh moved = c.mesh;
-    moved.V = transfer(c.mesh, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
-    // The transfer reproduces the marked lattices only approximately (bunny00: 114 of 1248 triplets read wrong
-    // at the embedder's own uv, against 16 on the marked lattices): re-sample the moved mesh at the same uv
-    // (same partition and maps), re-mark what it reads and transfer the correction, along the moved mesh's
-    // normals, until the lattices read back.
-    // (s is re-synchronised below, so its lattices can be replaced by the re-sampled ones.)
-    for (int it = 1; it < o.transfer_iterations; ++it) {
-      s.patches = lattices(moved, s.partition, o.level);
-      s.reference = reference_lattices(moved, s.partition, o);
-      moved.V = transfer(moved, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
+    if (disks) {
+      moved.V = transfer_disks(c.mesh, s, disk_basis, payload, disk_bits, o);
+      for (int it = 1; it < o.transfer_iterations; ++it) {
+        s.faired = implicit_fairing(moved, o.residual_fairing);
+        s.faired_normals = vertex_normals(s.faired);
+        moved.V = transfer_disks(moved, s, disk_basis, payload, disk_bits, o);
+      }
+    } else {
+      const auto mark_patches = [&](const Synchronized& on) {
+        std::vector<std::vector<Vec3>> marked(on.patches.size());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, on.patches.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t k = r.begin(); k < r.end(); ++k)
+            marked[k] = embed_heights(*basis, on.patches[k].mesh, payload, layout, o.mark, patch_reference(on, k));
+        });
+        return marked;
+      };
+      moved.V = transfer(c.mesh, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
+      for (int it = 1; it < o.transfer_iterations; ++it) {
+        s.patches = lattices(moved, s.partition, o.level);
+        s.reference = reference_lattices(moved, s.partition, o);
+        moved.V = transfer(moved, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
+      }
     }
     cur = with_canonical_positions(cur, c, moved.V);
     resynchronize();

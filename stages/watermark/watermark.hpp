@@ -42,6 +42,7 @@
 #include "partition/partition.hpp"
 #include "remesh/remesh.hpp"
 #include "spectral/spectral.hpp"
+#include "watermark/disks.hpp"
 #include "watermark/height.hpp"
 #include "umbilics/umbilics.hpp"
 
@@ -58,6 +59,12 @@ namespace umbi::watermark {
 enum class Transfer {
   kInterpolate,   // each vertex moves by the lattice displacement at its uv (the mesh finer than the lattice)
   kLeastSquares,  // regularised least squares: re-sampling gives the lattice's displacement back
+};
+
+// The patches the mark is written in (WatermarkOptions::patches).
+enum class Patches {
+  kCurvedTriangles,  // the chapter's: geodesic Delaunay partition of the seeds, remeshed curved triangles (§8.3)
+  kDisks,            // one geodesic disk per seed, rotation-invariant Zernike features (disks.hpp)
 };
 
 struct WatermarkOptions {
@@ -153,6 +160,12 @@ struct WatermarkOptions {
     p.min_claim_share = 0.025;
     return p;
   }();
+  // Curved triangles (the chapter's patches) or geodesic disks (disks.hpp, options `disks`). Disks use the
+  // seeds, sync surfaces, residual heights (residual_fairing > 0), cell rule (mark.cells, mark.strength),
+  // payload, rounds, budget and transfer settings above and below; the partition, level, band and guards
+  // are the curved triangles' alone, and the disks read one seed set (hypotheses = 0).
+  Patches patches = Patches::kCurvedTriangles;
+  DiskOptions disks;
   int level = 5;                          // remesh level L: (2^L + 1)(2^L + 2)/2 lattice points per patch
   spectral::Laplacian laplacian = spectral::Laplacian::kCombinatorial;
   HeightOptions mark;                     // band (first, components), strength, correction rounds
@@ -244,6 +257,11 @@ struct Synchronized {
   // WatermarkOptions::residual_fairing > 0: per patch (patches, then alternative_patches) the same lattice
   // sampled on the faired copy of m, the reference the heights are read from; empty otherwise.
   std::vector<std::vector<Vec3>> reference;
+  // Patches::kDisks: one disk per seed (the partition and the lattices above stay empty), and the faired copy of
+  // m the heights are read from (residual_fairing), with its vertex normals.
+  std::vector<Disk> disks;
+  Mesh faired;
+  std::vector<Vec3> faired_normals;
 };
 // The reference lattice of patch k of s (Synchronized::reference), or of a reference_lattices() result;
 // nullptr when heights are read from the plane (no references).
@@ -267,7 +285,9 @@ Mesh sync_surface(const Mesh& m, const WatermarkOptions& o);
 std::vector<umbilics::Umbilic> sync_seeds(const Mesh& m, const WatermarkOptions& o);
 
 struct PatchResult {
-  std::array<int, 3> seeds{};  // corner seeds (indices into the seeds of its set; the first set's: Synchronized::seeds)
+  // Corner seeds (indices into the seeds of its set; the first set's: Synchronized::seeds); a disk: its seed,
+  // then −1, −1.
+  std::array<int, 3> seeds{};
   int hypothesis = 0;          // the seed set it was read in (0: the selection)
   int rotation = 0;            // lattice rotation read (0..2, canonical_rotation)
   double agreement = 0;        // 1 − 2·(fraction of its bits differing from the decoded payload)
@@ -322,7 +342,7 @@ struct Embedding {
   // The blind detector's reading of the mesh returned: umbilics, partition and remesh re-run from scratch on
   // it, in its own canonical order — bit for bit what detect(mesh) reads.
   Detection check;
-  int seeds = 0, patches = 0;       // of the first round (on the original)
+  int seeds = 0, patches = 0;       // of the first round (on the original); patches: curved triangles or disks
   double strength = 1;              // mark.strength of the embedding returned (WatermarkOptions::budget_retries)
   int strength_retries = 0;         // embeddings run again at a smaller strength
   // Distortion against the input (engine metrics, METRO), % of the input's bounding-box diagonal.

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <regex>
 #include <set>
 #include <sys/wait.h>
@@ -142,41 +144,68 @@ TEST(TransferBending, CoarserMeshThanTheLatticesIsUntouched) {
 }
 
 // The real chain, blind, from scratch, on a small real mesh (Fig 8.15's "no attack" column), plus the
-// invariances that must not change a single bit.
-class BlindRoundTrip : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    const std::string path = std::string(UMBI_TEST_SHARED_DATA) + "/bunny-libigl.off";
-    if (!std::filesystem::exists(path)) return;
-    original_ = new Mesh(load_mesh(path).mesh);
-    options_ = new watermark::WatermarkOptions();
-    payload_ = new std::vector<std::uint8_t>(watermark::default_payload(key_, options_->payload_bits));
-    marked_ = new watermark::Embedding(watermark::embed(*original_, key_, *payload_, *options_));
-  }
-  static void TearDownTestSuite() {
-    delete original_;
-    delete options_;
-    delete payload_;
-    delete marked_;
-  }
-  void SetUp() override {
-    if (!original_) GTEST_SKIP() << "shared collection not found at " << UMBI_TEST_SHARED_DATA;
-  }
-  static constexpr std::uint64_t key_ = 0x5eed;
-  static Mesh* original_;
-  static watermark::WatermarkOptions* options_;
-  static std::vector<std::uint8_t>* payload_;
-  static watermark::Embedding* marked_;
+// invariances that must not change a single bit — for both kinds of patches (EitherPatches) or for the curved
+// triangles' own options (BlindRoundTrip). Each embedding is computed once for the whole binary.
+struct RoundTripState {
+  Mesh original;
+  watermark::WatermarkOptions options;
+  std::vector<std::uint8_t> payload;
+  watermark::Embedding marked;
 };
-Mesh* BlindRoundTrip::original_ = nullptr;
-watermark::WatermarkOptions* BlindRoundTrip::options_ = nullptr;
-std::vector<std::uint8_t>* BlindRoundTrip::payload_ = nullptr;
-watermark::Embedding* BlindRoundTrip::marked_ = nullptr;
+constexpr std::uint64_t kRoundTripKey = 0x5eed;
+
+watermark::WatermarkOptions options_for(watermark::Patches patches) {
+  watermark::WatermarkOptions o;
+  o.patches = patches;
+  return o;
+}
+
+const RoundTripState* round_trip(watermark::Patches patches) {
+  static std::map<watermark::Patches, std::unique_ptr<RoundTripState>> cache;
+  const std::string path = std::string(UMBI_TEST_SHARED_DATA) + "/bunny-libigl.off";
+  if (!std::filesystem::exists(path)) return nullptr;
+  auto& st = cache[patches];
+  if (!st) {
+    st = std::make_unique<RoundTripState>();
+    st->original = load_mesh(path).mesh;
+    st->options = options_for(patches);
+    st->payload = watermark::default_payload(kRoundTripKey, st->options.payload_bits);
+    st->marked = watermark::embed(st->original, kRoundTripKey, st->payload, st->options);
+  }
+  return st.get();
+}
+
+class RoundTripBase : public ::testing::Test {
+ protected:
+  void load(watermark::Patches patches) {
+    const RoundTripState* st = round_trip(patches);
+    if (!st) GTEST_SKIP() << "shared collection not found at " << UMBI_TEST_SHARED_DATA;
+    original_ = &st->original;
+    options_ = &st->options;
+    payload_ = &st->payload;
+    marked_ = &st->marked;
+  }
+  static constexpr std::uint64_t key_ = kRoundTripKey;
+  const Mesh* original_ = nullptr;
+  const watermark::WatermarkOptions* options_ = nullptr;
+  const std::vector<std::uint8_t>* payload_ = nullptr;
+  const watermark::Embedding* marked_ = nullptr;
+};
+class BlindRoundTrip : public RoundTripBase {
+ protected:
+  void SetUp() override { load(watermark::Patches::kCurvedTriangles); }
+};
+class EitherPatches : public RoundTripBase, public ::testing::WithParamInterface<watermark::Patches> {
+ protected:
+  void SetUp() override { load(GetParam()); }
+};
+INSTANTIATE_TEST_SUITE_P(Patches, EitherPatches, ::testing::Values(watermark::Patches::kCurvedTriangles, watermark::Patches::kDisks),
+                         [](const auto& info) { return info.param == watermark::Patches::kDisks ? "Disks" : "CurvedTriangles"; });
 
 // The embedding keeps the mesh's connectivity and vertex count and reports its distortion; the blind
 // detector, run from scratch on the marked mesh, reads the payload back exactly (as on all 18 closed meshes of
 // the default data and the shared collection, README "Watermark today"), within the invisibility aim's order.
-TEST_F(BlindRoundTrip, EmbeddingKeepsTheMeshAndTheBlindDetectorReadsThePayload) {
+TEST_P(EitherPatches, EmbeddingKeepsTheMeshAndTheBlindDetectorReadsThePayload) {
   const auto& e = *marked_;
   EXPECT_EQ(e.mesh.F, original_->F);
   EXPECT_EQ(e.mesh.nv(), original_->nv());
@@ -277,7 +306,7 @@ TEST_F(BlindRoundTrip, PatienceStopsAtTheFirstRoundThatReadsNoBetter) {
 // The reading the embedder's rounds stop on is the blind detector's, bit for bit: detect() on the returned mesh
 // (its own canonical order, seeds on the smoothed copy in that copy's canonical order) gives the same bits,
 // votes and agreement, so "embedded, BER 0" cannot be followed by a detector that reads otherwise.
-TEST_F(BlindRoundTrip, EmbeddersCheckIsTheDetectorsReading) {
+TEST_P(EitherPatches, EmbeddersCheckIsTheDetectorsReading) {
   const auto d = watermark::detect(marked_->mesh, key_, *options_, payload_);
   EXPECT_EQ(d.bits, marked_->check.bits);
   EXPECT_EQ(d.votes, marked_->check.votes);
@@ -354,7 +383,7 @@ TEST_F(BlindRoundTrip, TransferIterationsBringTheMeshCloserToTheMarkedLattices) 
 }
 
 // Vertex and face order do not matter: embedding a reordered copy gives the reordered embedding, bit for bit.
-TEST_F(BlindRoundTrip, ReorderedInputGivesTheReorderedEmbedding) {
+TEST_P(EitherPatches, ReorderedInputGivesTheReorderedEmbedding) {
   attacks::AttackOptions a;
   a.type = "reorder";
   const auto r = attacks::apply_attack(*original_, a, 7);
@@ -424,7 +453,7 @@ TEST_F(BlindRoundTrip, ResidualAndPlaneHeightsEachReadTheirOwnMark) {
 }
 
 // A rotation, uniform scaling and translation of the marked mesh changes no bit the detector reads.
-TEST_F(BlindRoundTrip, SimilarityChangesNoBit) {
+TEST_P(EitherPatches, SimilarityChangesNoBit) {
   attacks::AttackOptions a;
   a.type = "rst";
   const auto moved = attacks::apply_attack(marked_->mesh, a, 21);
@@ -435,7 +464,7 @@ TEST_F(BlindRoundTrip, SimilarityChangesNoBit) {
   EXPECT_EQ(d1.patches.size(), d0.patches.size());
 }
 
-TEST_F(BlindRoundTrip, WrongKeyReadsUnrelatedBits) {
+TEST_P(EitherPatches, WrongKeyReadsUnrelatedBits) {
   const auto d = watermark::detect(marked_->mesh, key_ + 1, *options_, payload_);
   EXPECT_GT(d.ber, 0.25);
   EXPECT_LT(d.ber, 0.75);
@@ -444,7 +473,7 @@ TEST_F(BlindRoundTrip, WrongKeyReadsUnrelatedBits) {
 
 // The unmarked original, read under many keys (one synchronisation, many reads): never the payload, and the
 // presence test fires rarely. The rate is printed for the README.
-TEST_F(BlindRoundTrip, UnmarkedMeshGivesNoPayload) {
+TEST_P(EitherPatches, UnmarkedMeshGivesNoPayload) {
   const CanonicalMesh c = canonical_order(*original_);
   const Topology t = Topology::build(c.mesh);
   const auto s = watermark::synchronize(c.mesh, t, umbilics::detect_robust_umbilics(c.mesh, options_->features).selected, *options_);

@@ -1,0 +1,124 @@
+#pragma once
+// Geodesic disks as the watermark's patches (WatermarkOptions::patches = kDisks): one disk of fixed geodesic
+// radius around each seed (the selected umbilics, no virtual seed), harmonic-mapped to the unit disk, sampled
+// on a polar grid and marked in rotation-invariant spectral features. The chapter's curved triangles (§8.3)
+// need three seeds, a Delaunay partition that the seeds' neighbours decide and an orientation rule; a disk
+// depends on one seed only, so an attack that moves or removes one seed costs one patch instead of the five or
+// six around it, and where its harmonic map starts the boundary (a rotation of the disk) changes nothing.
+// Measured in README "Session 18" (prototype) and "Session 19" (this stage).
+//
+// Features (the spectral decomposition of §8.4 on the disk). The residual heights h(r, θ) — the mesh minus a
+// faired copy of itself, along the copy's normals, as the curved triangles read them (residual_fairing) — on
+// `rings` × `sectors` points; per ring the DFT over θ, then per angular order k the projection on radial
+// functions orthonormal for the weight r (Gram–Schmidt of r^k, r^(k+2), …: discrete Zernike polynomials).
+// Rotating the disk by φ multiplies mode (k, n) by e^(−ikφ): its modulus (k ≥ 1) and the real k = 0
+// coefficient are invariant. The features, in the order of the Zernike degree k + 2n from `first_degree` on,
+// are read and written in consecutive triplets with the curved triangles' cell rule (height.hpp: floor_cells,
+// read_cell, target_cell — Cayre's rule on finer cells), one payload bit per triplet, and voted like them.
+#include "mesh/mesh.hpp"
+#include "mesh/topology.hpp"
+#include "spectral/spectral.hpp"
+#include "umbilics/umbilics.hpp"
+#include "watermark/height.hpp"
+
+#include <complex>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+namespace umbi::watermark {
+
+struct DiskOptions {
+  // Geodesic radius, % of the principal diagonal. 8, measured with the prototype over keys 1–3 × Bunny, Horse,
+  // Head × ten attacks (README "Session 18"): 7 / 8 / 9 recover 48 / 54 / 48 of 90 attacked cells, at MRMS up
+  // to 0.031 / 0.045 / 0.049 %. Smaller disks hold fewer vertices (Head: 160–230 at 8 %) and read worse; larger
+  // ones overlap more and cost distortion.
+  double radius_percent = 8;
+  int rings = 12, sectors = 48;  // polar grid; sectors / 2 − 1 bounds the angular order
+  // Features: `features` Zernike moduli from degree `first_degree` on (⌊features/3⌋ triplets). 4 and 48: from
+  // degree 2 on, 27 of 90 cells and more distortion (the low degrees are the disk's bowl and tilt, which the
+  // faired copy does not fully remove); 96 features, 32 of 90 (the high degrees are the first a re-sampling
+  // turns into noise, as the upper band was for the curved triangles).
+  int first_degree = 4;
+  int features = 48;
+  // Window of the written displacement (radius fraction): 0 up to inner_guard (the seed: a mark there moves
+  // it), rising smoothly to 1 at twice that, falling smoothly to 0 over the last rim_guard (the disk's border,
+  // where its map is the least stable under an attack).
+  double inner_guard = 0.3, rim_guard = 0.15;
+  int iterations = 10;  // synthesis corrections (re-analyse, re-target) per disk and transfer, ≥ 1
+  // Cell width floor, × the disk's rms feature (HeightOptions::step for the curved triangles, whose 0.2 is
+  // measured on the band's coefficients, not on moduli). 0.8 recovered 28 of 90 cells against 32 at 0.5.
+  double step = 0.5;
+};
+
+// The Zernike modes of the polar grid and their analysis / synthesis.
+class DiskBasis {
+ public:
+  explicit DiskBasis(const DiskOptions& o);
+  int triplets() const { return static_cast<int>(modes_.size()) / 3; }
+  // Lowest and highest Zernike degree of the features (for the logs).
+  int first_degree() const { return degree(0); }
+  int last_degree() const { return degree(modes_.size() - 1); }
+  // Complex coefficients of the modes of grid heights h (ring-major, rings × sectors).
+  std::vector<std::complex<double>> analyse(const std::vector<double>& h) const;
+  // The rotation-invariant feature of mode m: |a| for k ≥ 1, Re a for k = 0.
+  double feature(std::size_t m, const std::complex<double>& a) const { return real_mode(m) ? a.real() : std::abs(a); }
+  bool real_mode(std::size_t m) const { return modes_[m].k == 0; }
+  // Grid heights that change the modes' coefficients by da, times the guard window.
+  std::vector<double> synthesise(const std::vector<std::complex<double>>& da) const;
+  const DiskOptions& options() const { return o_; }
+
+ private:
+  struct Mode {
+    int k, n;
+  };
+  int degree(std::size_t m) const { return modes_[m].k + 2 * modes_[m].n; }
+  DiskOptions o_;
+  std::vector<double> r_;                   // ring radii, (i + ½) / rings
+  std::vector<Mode> modes_;
+  std::vector<std::vector<double>> phi_;    // per mode, the radial function on the rings
+  std::vector<double> window_;              // per ring
+  std::vector<std::vector<std::complex<double>>> twiddle_;  // per mode, e^(−ikθ_j) over the sectors
+};
+
+// One disk: per grid point (ring-major), the mesh vertices and weights of its surface point, or none outside
+// the map.
+struct Disk {
+  int seed = -1;  // index into the seeds it was built around
+  struct Sample {
+    std::vector<std::pair<int, double>> w;
+  };
+  std::vector<Sample> samples;  // empty: no disk (its map failed)
+  int vertices = 0;             // mesh vertices inside the geodesic circle
+};
+
+// The disk of geodesic radius `radius` around seed u on `geo` (the synchronisation surface; weights refer to its
+// vertices, so to any mesh of the same connectivity): the faces within the geodesic circle
+// (partition::faces_within), cut at it and mapped harmonically to the unit disk
+// (partition::harmonic_clipped_disk_map; the uncut disk map when that one folds), sampled at the polar grid.
+Disk build_disk(const Mesh& geo, const Topology& t, const umbilics::Umbilic& u, double radius, const DiskOptions& o);
+
+// The residual heights of m at a disk's grid points over its faired copy `ref` (same connectivity), along the
+// copy's interpolated normals; 0 outside the map.
+std::vector<double> disk_heights(const Mesh& m, const Mesh& ref, const std::vector<Vec3>& ref_normals, const Disk& d);
+
+// Bit layout of the disks: consecutive feature triplets, spectral::bit_layout (key-seeded) over the payload.
+spectral::BitLayout disk_layout(std::uint64_t key, const DiskBasis& b, int payload_bits);
+
+// The bits of a disk's heights (cell rule of HeightOptions `mark`: its cells; the floor is DiskOptions::step).
+spectral::TripletReading read_disk(const DiskBasis& b, const std::vector<double>& h, const HeightOptions& mark);
+
+// Grid displacement (along the normals) that writes `payload` into a disk whose heights are h, with margin
+// mark.strength: each triplet's median feature moved to its target cell by windowed synthesis, re-analysed and
+// re-targeted over DiskOptions::iterations.
+std::vector<double> mark_disk(const DiskBasis& b, const std::vector<double>& h, const std::vector<std::uint8_t>& payload,
+                              const spectral::BitLayout& layout, const HeightOptions& mark);
+
+// The least-squares rows (watermark::transfer_rows) that make m's vertices, moved along `normals`, carry the
+// grid displacement `delta` of disk d: one row per grid point inside the map, appended to rows / rhs.
+void disk_rows(const Disk& d, const std::vector<Vec3>& normals, const std::vector<double>& delta,
+               std::vector<Eigen::Triplet<double>>& rows, std::vector<double>& rhs);
+
+}  // namespace umbi::watermark

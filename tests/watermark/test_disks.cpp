@@ -1,0 +1,126 @@
+// The geodesic disks (watermark/disks.hpp): the discrete Zernike analysis inverts its synthesis, its features
+// ignore the disk's rotation, a marked grid reads its payload, and the disk map of a spherical cap is the
+// conformal one (closed form).
+#include "geodesic/geodesic.hpp"
+#include "mesh/random.hpp"
+#include "synthetic/synthetic.hpp"
+#include "watermark/disks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <complex>
+#include <vector>
+
+namespace umbi {
+namespace {
+
+std::vector<double> random_grid(const watermark::DiskOptions& o, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> h(static_cast<std::size_t>(o.rings * o.sectors));
+  for (auto& x : h) x = rng.uniform(-1.0, 1.0);
+  return h;
+}
+
+// With no guard (window 1 everywhere) synthesis then analysis is the identity on the modes: the radial functions
+// are orthonormal for the grid's area weight and the angular orders stay below the sectors' Nyquist limit.
+TEST(DiskBasis, AnalysisInvertsSynthesisWithoutGuard) {
+  watermark::DiskOptions o;
+  o.inner_guard = 0;
+  o.rim_guard = 0;
+  const watermark::DiskBasis b(o);
+  ASSERT_EQ(b.triplets(), o.features / 3);
+  Rng rng(3);
+  std::vector<std::complex<double>> da(static_cast<std::size_t>(o.features));
+  for (std::size_t m = 0; m < da.size(); ++m)
+    da[m] = b.real_mode(m) ? std::complex<double>(rng.uniform(-1.0, 1.0), 0.0) : std::complex<double>(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+  const auto a = b.analyse(b.synthesise(da));
+  for (std::size_t m = 0; m < da.size(); ++m) EXPECT_NEAR(std::abs(a[m] - da[m]), 0.0, 1e-9) << "mode " << m;
+}
+
+// Turning the disk by whole sectors (where its harmonic map starts the boundary) changes no feature.
+TEST(DiskBasis, FeaturesIgnoreTheDisksRotation) {
+  const watermark::DiskOptions o;
+  const watermark::DiskBasis b(o);
+  const auto h = random_grid(o, 5);
+  for (int shift : {1, 7, 30}) {
+    std::vector<double> turned(h.size());
+    for (int i = 0; i < o.rings; ++i)
+      for (int j = 0; j < o.sectors; ++j) turned[i * o.sectors + (j + shift) % o.sectors] = h[i * o.sectors + j];
+    const auto a = b.analyse(h), t = b.analyse(turned);
+    for (std::size_t m = 0; m < a.size(); ++m) EXPECT_NEAR(b.feature(m, t[m]), b.feature(m, a[m]), 1e-12) << "shift " << shift << " mode " << m;
+  }
+}
+
+// A grid marked by mark_disk reads its bits: of 12 keys × 16 triplets on white-noise grids (the hardest case:
+// every mode as strong as the others, so the window's leakage moves each triplet's Cmin and Cmax too) at most
+// 2 % of the triplets stay wrong after the corrections (half of them before). The embedder's rounds re-mark
+// those (embed → blind detect → re-embed). The displacement is 0 inside the seed's guard.
+TEST(DiskMark, MarkedGridReadsItsBitsAndSparesTheSeed) {
+  const watermark::DiskOptions o;
+  const watermark::DiskBasis b(o);
+  const watermark::HeightOptions mark;
+  int wrong_before = 0, wrong_after = 0, triplets = 0;
+  for (std::uint64_t key = 1; key <= 12; ++key) {
+    const auto layout = watermark::disk_layout(key, b, 16);
+    Rng rng(key);
+    std::vector<std::uint8_t> payload(16);
+    for (auto& x : payload) x = static_cast<std::uint8_t>(rng.next() >> 63);
+    const auto h0 = random_grid(o, 10 + key);
+    const auto delta = watermark::mark_disk(b, h0, payload, layout, mark);
+    std::vector<double> h = h0;
+    for (std::size_t q = 0; q < h.size(); ++q) h[q] += delta[q];
+    const auto before = watermark::read_disk(b, h0, mark), after = watermark::read_disk(b, h, mark);
+    for (std::size_t j = 0; j < after.bits.size(); ++j) {
+      const std::uint8_t bit = payload[layout.bit_of[j]];
+      wrong_before += before.bits[j] != bit;
+      wrong_after += after.bits[j] != bit;
+      ++triplets;
+    }
+    for (int i = 0; i < o.rings; ++i) {
+      if ((i + 0.5) / o.rings > o.inner_guard) continue;
+      for (int j = 0; j < o.sectors; ++j) EXPECT_EQ(delta[i * o.sectors + j], 0.0) << "ring " << i;
+    }
+  }
+  EXPECT_GT(wrong_before, triplets / 4);
+  EXPECT_LE(wrong_after, triplets / 50) << wrong_after << " of " << triplets;
+  EXPECT_THROW(watermark::disk_layout(1, b, 17), std::invalid_argument);  // 16 triplets, 17 bits
+}
+
+// The disk of geodesic radius R around a point of the unit sphere: every grid point is inside, at the angle of
+// the conformal map of the cap onto the unit disk (the harmonic map with an arc-length boundary):
+// r = tan(ρ/2) / tan(R/2), i.e. ρ = 2·atan(r·tan(R/2)).
+TEST(DiskMap, SphericalCapIsMappedConformally) {
+  synthetic::SurfaceOptions so;
+  so.shape = synthetic::Shape::sphere;
+  so.vertices = 20000;
+  const Mesh m = synthetic::make_surface(so);
+  const Topology t = Topology::build(m);
+  const watermark::DiskOptions o;
+  for (double R : {0.3, 0.6}) {
+    umbilics::Umbilic u;
+    const auto p = geodesic::vertex_point(m, t, 17);
+    u.triangle = p.face;
+    u.barycentric = p.barycentric;
+    const Vec3 c = geodesic::position(m, p).normalized();
+    const watermark::Disk d = watermark::build_disk(m, t, u, R, o);
+    ASSERT_EQ(d.samples.size(), static_cast<std::size_t>(o.rings * o.sectors));
+    EXPECT_GT(d.vertices, 100);
+    double worst = 0;
+    for (int i = 0; i < o.rings; ++i) {
+      const double r = (i + 0.5) / o.rings, expected = 2 * std::atan(r * std::tan(R / 2));
+      for (int j = 0; j < o.sectors; ++j) {
+        const auto& w = d.samples[i * o.sectors + j].w;
+        ASSERT_FALSE(w.empty()) << "grid point " << i << ", " << j << " outside the map";
+        Vec3 x = Vec3::Zero();
+        for (const auto& [v, a] : w) x += a * m.V[v];
+        worst = std::max(worst, std::abs(std::acos(std::clamp(x.normalized().dot(c), -1.0, 1.0)) - expected));
+      }
+    }
+    EXPECT_LT(worst, 0.03 * R) << "R " << R;  // a few percent of the radius: the mesh's edge is ~0.03
+  }
+}
+
+}  // namespace
+}  // namespace umbi
