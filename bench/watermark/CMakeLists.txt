@@ -15,6 +15,3 @@ target_include_directories(study_seeds PRIVATE ${CMAKE_SOURCE_DIR})
 # against held-out attacks (feasibility study).
 umbi_add_bench(study_anticipate SOURCES study_anticipate.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
 target_include_directories(study_anticipate PRIVATE ${CMAKE_SOURCE_DIR})
-# Prototype: one geodesic disk per seed, marked in rotation-invariant features, against the default scheme.
-umbi_add_bench(study_disks SOURCES study_disks.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
-target_include_directories(study_disks PRIVATE ${CMAKE_SOURCE_DIR})

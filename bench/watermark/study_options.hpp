@@ -1,5 +1,5 @@
 #pragma once
-// The name=value keys the watermark study drivers (study_sync, study_seeds, study_disks, study_anticipate)
+// The name=value keys the watermark study drivers (study_sync, study_seeds, study_anticipate)
 // share: each sets one field of WatermarkOptions, so that every driver reads a variant the same way; and their
 // attack and argument syntax.
 #include "watermark/watermark.hpp"

@@ -1,6 +1,7 @@
 // Geometry subcommands of umbibatch: one mesh at a time, for trying a stage by hand.
 #include "attacks/attacks.hpp"
 #include "engine/cli.hpp"
+#include "mesh/ply.hpp"
 #include "metrics/metrics.hpp"
 #include "pipelines/attack_schema.hpp"
 #include "pipelines/commands.hpp"
@@ -209,6 +210,7 @@ int run_partition(const PartitionCmd& c) {
 // as shorthands for watermark.key / watermark.payload / watermark.strength.
 struct WatermarkCmd {
   std::string in, out, key, payload;
+  std::string ply;  // detect: the mesh coloured by the patches read
   double strength = -1;
   std::vector<std::string> sets;
 };
@@ -271,8 +273,24 @@ int run_detect(const WatermarkCmd& c) {
   const auto p = watermark_cmd_params(c);
   const auto loaded = load_mesh(c.in);
   const auto payload = watermark_payload(p);
-  const auto d = watermark::detect(loaded.mesh, watermark_key(p), cmd_options(p), &payload);
+  std::vector<int> face_patch;
+  const auto d = watermark::detect(loaded.mesh, watermark_key(p), cmd_options(p), &payload, c.ply.empty() ? nullptr : &face_patch);
   print_detection(d, payload);
+  if (!c.ply.empty()) {
+    // Each patch in its own colour where it read the whole payload, the same colour dimmed to a third where it
+    // read some bits wrong; white where no patch was read.
+    std::vector<RGB> colours(loaded.mesh.nf(), RGB{255, 255, 255});
+    for (std::size_t f = 0; f < colours.size(); ++f) {
+      const int k = face_patch[f];
+      if (k < 0) continue;
+      RGB colour = colormap_category(k);
+      if (d.patches[k].ber != 0.0)
+        for (auto& x : colour) x = static_cast<unsigned char>(x / 3);
+      colours[f] = colour;
+    }
+    write_ply(c.ply, loaded.mesh, {}, colours);
+    std::cout << "patches coloured (bright: read exactly, dark: bits wrong, white: none) -> " << c.ply << "\n";
+  }
   std::cout << "ber=" << engine::format_number(d.ber) << " recovered=" << (d.recovered ? 1 : 0) << " patches=" << d.patches.size() << "\n";
   return 0;
 }
@@ -367,6 +385,7 @@ void add_geometry_commands(CLI::App& cli, int& exit_code, std::vector<std::strin
   det->add_option("--key", dt->key, "secret key (any text)")->required();
   det->add_option("--payload", dt->payload, "expected payload in hex (default: drawn from the key)");
   det->add_option("--set", dt->sets, "parameter key=value (as for embed)");
+  det->add_option("--ply", dt->ply, "also write the mesh with the patches read coloured (PLY, for MeshLab)");
   det->callback([dt, &exit_code] {
     try {
       exit_code = run_detect(*dt);

@@ -104,6 +104,8 @@ Disk build_disk(const Mesh& geo, const Topology& t, const umbilics::Umbilic& u, 
   if (!map.bijective()) map = partition::harmonic_disk_map(geo, faces);
   if (!map.ok) return d;
   for (int v : map.vertices) d.vertices += v >= 0;
+  d.faces = map.faces;
+  d.faces.erase(std::unique(d.faces.begin(), d.faces.end()), d.faces.end());  // a clipped face once per piece
   // The grid's angular origin. The map starts its rim at the loop's smallest vertex by position, which a
   // rotation of the mesh changes: the grid would then sample other points, and the features, invariant only to
   // whole-sector turns (DiskBasis), would change by the interpolation's error. The origin is instead the phase

@@ -91,6 +91,7 @@ struct Disk {
     std::vector<std::pair<int, double>> w;
   };
   std::vector<Sample> samples;  // empty: no disk (its map failed)
+  std::vector<int> faces;       // mesh faces of the map (those cut by the rim included)
   int vertices = 0;             // mesh vertices inside the geodesic circle
 };
 

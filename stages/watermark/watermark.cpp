@@ -322,6 +322,7 @@ void read_disks(const Mesh& m, const Synchronized& s, std::uint64_t key, const W
   votes.resize(disks.size());
   tbb::parallel_for(std::size_t{0}, disks.size(), [&](std::size_t k) {
     d.patches[k].seeds = {disks[k]->seed, -1, -1};
+    d.patches[k].source = static_cast<int>(disks[k] - s.disks.data());
     votes[k] = spectral::vote(read_disk(basis, disk_heights(m, s.faired, s.faired_normals, *disks[k]), o.mark), layout, o.payload_bits);
     d.patches[k].bits = votes[k].bits;
   });
@@ -342,6 +343,7 @@ void read_triangles(const Synchronized& s, std::uint64_t key, const WatermarkOpt
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
       d.patches[k].seeds = lattice_of(k).seeds;
+      d.patches[k].source = static_cast<int>(k);
       const Mesh& lattice = lattice_of(k).mesh;
       d.patches[k].rotation = canonical_rotation(*basis, lattice, o.mark.first);
       votes[k] = spectral::vote(read_heights(*basis, lattice, layout, o.mark, patch_reference(s, k)), layout, o.payload_bits);
@@ -423,10 +425,26 @@ Detection detect_with_seeds(const Mesh& m, const std::vector<std::vector<umbilic
   return read_payload(c.mesh, synchronize(c.mesh, t, sets, o), key, o, expected);
 }
 
-Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o, const std::vector<std::uint8_t>* expected) {
+Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o, const std::vector<std::uint8_t>* expected,
+                 std::vector<int>* face_patch) {
   const CanonicalMesh c = canonical_order(m);
   const Topology t = Topology::build(c.mesh);
-  return read_payload(c.mesh, blind_synchronize(c.mesh, t, o), key, o, expected);
+  const Synchronized s = blind_synchronize(c.mesh, t, o);
+  Detection d = read_payload(c.mesh, s, key, o, expected);
+  if (face_patch) {
+    face_patch->assign(m.nf(), -1);
+    for (std::size_t k = 0; k < d.patches.size(); ++k) {
+      const int src = d.patches[k].source;
+      const std::vector<int>* faces = nullptr;
+      if (o.patches == Patches::kDisks)
+        faces = &s.disks[src].faces;
+      else if (src < static_cast<int>(s.partition.patches.size()))
+        faces = &s.partition.patches[src].faces;
+      if (faces)
+        for (int f : *faces) (*face_patch)[c.face_original[f]] = static_cast<int>(k);
+    }
+  }
+  return d;
 }
 
 namespace {

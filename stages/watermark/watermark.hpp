@@ -288,6 +288,8 @@ struct PatchResult {
   // Corner seeds (indices into the seeds of its set; the first set's: Synchronized::seeds); a disk: its seed,
   // then −1, −1.
   std::array<int, 3> seeds{};
+  // Where it came from: index into the synchronisation's patches (then alternative_patches), or its disks.
+  int source = -1;
   int hypothesis = 0;          // the seed set it was read in (0: the selection)
   int rotation = 0;            // lattice rotation read (0..2, canonical_rotation)
   double agreement = 0;        // 1 − 2·(fraction of its bits differing from the decoded payload)
@@ -323,8 +325,11 @@ Detection read_payload(const Mesh& m, const Synchronized& s, std::uint64_t key, 
                        const std::vector<std::uint8_t>* expected = nullptr);
 
 // Blind detection from scratch: canonical order, umbilics, partition, remesh, read, vote.
+// face_patch (if given): per face of m (its own order), the index into the result's patches of the patch
+// covering it, −1 for none (where patches overlap, the last one read; the alternative seed sets' own patches
+// are not drawn) — for a picture of where the mark was read (`umbibatch detect --ply`).
 Detection detect(const Mesh& m, std::uint64_t key, const WatermarkOptions& o,
-                 const std::vector<std::uint8_t>* expected = nullptr);
+                 const std::vector<std::uint8_t>* expected = nullptr, std::vector<int>* face_patch = nullptr);
 // The same with the umbilics already detected (e.g. by the task graph's scale nodes); `seeds` refer to m's
 // own vertex/face order, as detect_robust_umbilics(m) would give them.
 Detection detect_with_seeds(const Mesh& m, const std::vector<umbilics::Umbilic>& seeds, std::uint64_t key,

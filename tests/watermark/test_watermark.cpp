@@ -464,6 +464,22 @@ TEST_P(EitherPatches, SimilarityChangesNoBit) {
   EXPECT_EQ(d1.patches.size(), d0.patches.size());
 }
 
+// The detector's picture (detect's face_patch): every patch read covers faces of the input, and every face is
+// either uncovered or in one of them; the reading itself is the plain detect()'s.
+TEST_P(EitherPatches, DetectorsPictureCoversEveryPatchRead) {
+  std::vector<int> face_patch;
+  const auto d = watermark::detect(marked_->mesh, key_, *options_, payload_, &face_patch);
+  EXPECT_EQ(d.bits, marked_->check.bits);
+  ASSERT_EQ(face_patch.size(), marked_->mesh.nf());
+  std::vector<int> faces(d.patches.size(), 0);
+  for (int k : face_patch) {
+    ASSERT_GE(k, -1);
+    ASSERT_LT(k, static_cast<int>(d.patches.size()));
+    if (k >= 0) ++faces[k];
+  }
+  for (std::size_t k = 0; k < faces.size(); ++k) EXPECT_GT(faces[k], 0) << "patch " << k;
+}
+
 TEST_P(EitherPatches, WrongKeyReadsUnrelatedBits) {
   const auto d = watermark::detect(marked_->mesh, key_ + 1, *options_, payload_);
   EXPECT_GT(d.ber, 0.25);
@@ -520,10 +536,13 @@ TEST(WatermarkCommands, EmbedThenDetectPrintTheirReport) {
   ASSERT_EQ(rc, 0) << e;
   EXPECT_NE(e.find("mrms="), std::string::npos) << e;
   EXPECT_EQ(load_mesh(out).mesh.F, load_mesh(in).mesh.F);
-  const std::string d = run_binary("detect " + out + " --key secret --payload c0de", rc);
+  const std::string ply = out + ".patches.ply";
+  const std::string d = run_binary("detect " + out + " --key secret --payload c0de --ply " + ply, rc);
   EXPECT_EQ(rc, 0) << d;
   const auto last = d.substr(d.rfind("ber="));
   EXPECT_TRUE(std::regex_match(last, std::regex(R"(ber=[0-9.e-]+ recovered=[01] patches=[0-9]+\n?)"))) << last;
+  EXPECT_EQ(load_mesh(ply).mesh.F.size(), load_mesh(in).mesh.F.size());  // the picture of the patches read
+  std::filesystem::remove(ply);
   // A payload that does not fit watermark.bits is a usage error (exit 2), not a crash.
   run_binary("detect " + out + " --key secret --payload 1" + std::string(17, '0'), rc);
   EXPECT_EQ(rc, 2);
