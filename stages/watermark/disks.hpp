@@ -36,13 +36,27 @@ struct DiskOptions {
   // to 0.031 / 0.045 / 0.049 %. Smaller disks hold fewer vertices (Head: 160–230 at 8 %) and read worse; larger
   // ones overlap more and cost distortion.
   double radius_percent = 8;
-  int rings = 12, sectors = 48;  // polar grid; sectors / 2 − 1 bounds the angular order
+  // Polar grid (sectors / 2 − 1 bounds the angular order). 24 × 96, measured on Bunny and Head × keys k1–k3 ×
+  // ten attacks (60 attacked cells, README "Session 19"): 12 × 48 (the prototype's) 41, 24 × 96 43 (mean BER
+  // 0.043 against 0.033); before min_order = 1, 12 × 48 / 12 × 96 / 24 × 48 / 24 × 96 / 36 × 96 recovered 24 /
+  // 25 / 19 / 35 / 33 — one key's lost bit swung those, but the finer radial sampling helped throughout.
+  int rings = 24, sectors = 96;
   // Features: `features` Zernike moduli from degree `first_degree` on (⌊features/3⌋ triplets). 4 and 48: from
   // degree 2 on, 27 of 90 cells and more distortion (the low degrees are the disk's bowl and tilt, which the
   // faired copy does not fully remove); 96 features, 32 of 90 (the high degrees are the first a re-sampling
   // turns into noise, as the upper band was for the curved triangles).
   int first_degree = 4;
   int features = 48;
+  // Lowest angular order k of a feature. 1: the radially symmetric modes (k = 0, whose feature is the signed
+  // coefficient rather than a modulus) are left out. With them (bunny00, key "k1", ten attacks), one triplet
+  // — degree 10: (4, 3), (2, 4), (0, 5) — was read wrong on 7 of the 19 disks of the marked mesh itself and on
+  // 10–13 of ~18 after every attack, so the bit it carried was lost in every column whatever the key (the
+  // layout puts some bit there); without them no triplet is wrong on more than 3 disks unattacked, and the
+  // errors after an attack spread over the triplets, which the vote then outvotes (README "Session 19").
+  int min_order = 1;
+  // Highest radial index n of a feature (−1: any). The rings sample r^(k+2n) poorly for large n, and the
+  // inner guard cuts away the part of such a mode near the seed, so their triplets are the fragile ones.
+  int max_radial = -1;
   // Window of the written displacement (radius fraction): 0 up to inner_guard (the seed: a mark there moves
   // it), rising smoothly to 1 at twice that, falling smoothly to 0 over the last rim_guard (the disk's border,
   // where its map is the least stable under an attack).
@@ -66,6 +80,8 @@ class DiskBasis {
   // The rotation-invariant feature of mode m: |a| for k ≥ 1, Re a for k = 0.
   double feature(std::size_t m, const std::complex<double>& a) const { return real_mode(m) ? a.real() : std::abs(a); }
   bool real_mode(std::size_t m) const { return modes_[m].k == 0; }
+  // Angular order k and radial index n of feature m (Zernike degree k + 2n).
+  std::pair<int, int> mode(std::size_t m) const { return {modes_[m].k, modes_[m].n}; }
   // Grid heights that change the modes' coefficients by da, times the guard window.
   std::vector<double> synthesise(const std::vector<std::complex<double>>& da) const;
   const DiskOptions& options() const { return o_; }

@@ -23,10 +23,11 @@ std::vector<double> random_grid(const watermark::DiskOptions& o, std::uint64_t s
   return h;
 }
 
-// With no guard (window 1 everywhere) synthesis then analysis is the identity on the modes: the radial functions
+// With no guard (window 1 everywhere) synthesis then analysis is the identity on the modes (real k = 0 ones included): the radial functions
 // are orthonormal for the grid's area weight and the angular orders stay below the sectors' Nyquist limit.
 TEST(DiskBasis, AnalysisInvertsSynthesisWithoutGuard) {
   watermark::DiskOptions o;
+  o.min_order = 0;  // the radially symmetric (real) modes too
   o.inner_guard = 0;
   o.rim_guard = 0;
   const watermark::DiskBasis b(o);
