@@ -1,4 +1,4 @@
-// bench_watermark [MESH ...]: for each mesh (default: bunny00 and horse), the blind scheme end to end with
+// bench_watermark [--disks] [MESH ...]: for each mesh (default: bunny00 and horse), the blind scheme end to end with
 // the default options — embed (umbilics, partition, remesh, height triplets, transfer, re-embedding rounds),
 // then the blind detector from scratch — with wall seconds and peak resident memory of each, the distortion,
 // the blind BER before each re-embedding round and the detector's final BER. Where the mark is lost (own
@@ -19,9 +19,18 @@ using namespace umbi;
 
 int main(int argc, char** argv) {
   std::vector<std::string> meshes;
-  for (int i = 1; i < argc; ++i) meshes.push_back(argv[i]);
+  watermark::WatermarkOptions o;
+  for (int i = 1; i < argc; ++i) {
+    // --disks: the geodesic disks (watermark.patches = disks) with the settings of configs/fig8_15_disks.yaml.
+    if (std::string(argv[i]) == "--disks") {
+      o.patches = watermark::Patches::kDisks;
+      o.target_agreement = 0.9;
+      o.transfer_iterations = 3;
+    } else {
+      meshes.push_back(argv[i]);
+    }
+  }
   if (meshes.empty()) meshes = {std::string(UMBI_DEFAULT_DATA_DIR) + "/bunny00.off", std::string(UMBI_SHARED_DATA) + "/horse.off"};
-  const watermark::WatermarkOptions o;
   const std::uint64_t key = 0x5eed;
   const auto payload = watermark::default_payload(key, o.payload_bits);
   double t = bench::now();
@@ -59,7 +68,7 @@ int main(int argc, char** argv) {
       const double tp = bench::now() - t0, cp = bench::cpu_now() - c0;
       std::printf("  one synchronisation of the unmarked mesh (the embedding ran %zu): seeds %.2f s wall / %.2f s CPU (%zu), "
                   "partition + lattices + references %.2f s / %.2f s CPU (%zu patches)\n", e.round_ber.size(), ts, cs, seeds.size(), tp, cp,
-                  s.patches.size());
+                  o.patches == watermark::Patches::kDisks ? s.disks.size() : s.patches.size());
     }
   }
 }
