@@ -606,8 +606,9 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
   const bool disks = o.patches == Patches::kDisks;
   const auto basis = disks ? nullptr : basis_of(o);
   const auto layout = disks ? spectral::BitLayout{} : height_layout(key, o.mark, o.payload_bits);
-  const DiskBasis disk_basis(o.disks);
-  const auto disk_bits = disks ? disk_layout(key, disk_basis, o.payload_bits) : spectral::BitLayout{};
+  // The disks' basis only for the disks: the curved triangles do not read (or check) the disk options.
+  const std::optional<DiskBasis> disk_basis = disks ? std::optional<DiskBasis>(o.disks) : std::nullopt;
+  const auto disk_bits = disks ? disk_layout(key, *disk_basis, o.payload_bits) : spectral::BitLayout{};
   // Every round works on the current (marked) mesh in its own canonical order, exactly as detect() will read
   // it: the reading that decides the rounds is then the blind detector's, bit for bit, not one on the
   // unmarked input's vertex order (the mark moves vertices, and the order by position with them).
@@ -670,11 +671,11 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
     // (s is re-synchronised below, so its lattices and faired copy can be replaced by the moved mesh's.)
     Mesh moved = c.mesh;
     if (disks) {
-      moved.V = transfer_disks(c.mesh, s, disk_basis, payload, disk_bits, o);
+      moved.V = transfer_disks(c.mesh, s, *disk_basis, payload, disk_bits, o);
       for (int it = 1; it < o.transfer_iterations; ++it) {
         s.faired = implicit_fairing(moved, o.residual_fairing);
         s.faired_normals = vertex_normals(s.faired);
-        moved.V = transfer_disks(moved, s, disk_basis, payload, disk_bits, o);
+        moved.V = transfer_disks(moved, s, *disk_basis, payload, disk_bits, o);
       }
     } else {
       const auto mark_patches = [&](const Synchronized& on) {
