@@ -82,8 +82,6 @@ std::vector<ParamSpec> watermark_params() {
        "disks: Zernike moduli read (features/3 triplets, at least 3 x watermark.bits)", 3.0, 3000.0, {}},
       {"watermark.disk_min_order", Kind::integer, static_cast<long long>(d.disks.min_order),
        "disks: lowest angular order k of a Zernike feature (0: the radially symmetric modes too)", 0.0, 100.0, {}},
-      {"watermark.disk_max_radial", Kind::integer, static_cast<long long>(d.disks.max_radial),
-       "disks: highest radial index n of a Zernike feature (-1: any)", -1.0, 100.0, {}},
       {"watermark.disk_step", Kind::number, d.disks.step, "disks: floor of the cell width, times the disk's rms feature", 0.0, 10.0, {}},
       {"watermark.disk_inner_guard", Kind::number, d.disks.inner_guard,
        "disks: no mark within this fraction of the radius from the seed, full from twice it", 0.0, 0.5, {}},
@@ -158,7 +156,6 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.disks.first_degree = static_cast<int>(p.integer("watermark.disk_first_degree"));
   o.disks.features = static_cast<int>(p.integer("watermark.disk_features"));
   o.disks.step = p.number("watermark.disk_step");
-  o.disks.max_radial = static_cast<int>(p.integer("watermark.disk_max_radial"));
   o.disks.min_order = static_cast<int>(p.integer("watermark.disk_min_order"));
   o.disks.inner_guard = p.number("watermark.disk_inner_guard");
   o.disks.rim_guard = p.number("watermark.disk_rim_guard");

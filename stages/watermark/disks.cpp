@@ -27,12 +27,12 @@ DiskBasis::DiskBasis(const DiskOptions& o) : o_(o) {
   if (o.iterations < 1) throw std::invalid_argument("watermark: disk iterations must be >= 1");
   for (int i = 0; i < o.rings; ++i) r_.push_back((i + 0.5) / o.rings);
   const int kmax = o.sectors / 2 - 1;  // beyond, the sectors alias the angular order
-  const int max_degree = kmax + 2 * (o.max_radial >= 0 ? std::min(o.max_radial, o.rings - 1) : o.rings - 1);
+  const int max_degree = kmax + 2 * (o.rings - 1);
   const auto full = [&] { return static_cast<int>(modes_.size()) >= o.features; };
   for (int deg = o.first_degree; !full() && deg <= max_degree; ++deg)
     for (int k = deg; k >= 0 && !full(); k -= 2) {
       const int n = (deg - k) / 2;
-      if (k <= kmax && n < o.rings && (o.max_radial < 0 || n <= o.max_radial)  && k >= o.min_order) modes_.push_back({k, n});
+      if (k <= kmax && n < o.rings && k >= o.min_order) modes_.push_back({k, n});
     }
   if (!full())
     throw std::invalid_argument("watermark: a " + std::to_string(o.rings) + " x " + std::to_string(o.sectors) + " disk grid holds only " +

@@ -54,9 +54,6 @@ struct DiskOptions {
   // layout puts some bit there); without them no triplet is wrong on more than 3 disks unattacked, and the
   // errors after an attack spread over the triplets, which the vote then outvotes (README "Session 19").
   int min_order = 1;
-  // Highest radial index n of a feature (−1: any). The rings sample r^(k+2n) poorly for large n, and the
-  // inner guard cuts away the part of such a mode near the seed, so their triplets are the fragile ones.
-  int max_radial = -1;
   // Window of the written displacement (radius fraction): 0 up to inner_guard (the seed: a mark there moves
   // it), rising smoothly to 1 at twice that, falling smoothly to 0 over the last rim_guard (the disk's border,
   // where its map is the least stable under an attack).
