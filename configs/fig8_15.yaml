@@ -1,5 +1,7 @@
-# Fig 8.15: the blind watermark (umbilic patches, spectral triplets) against each attack, on the chapter's
-# three models. Needs the shared collection as a data root (./umbi sets it when ../shared exists).
+# Fig 8.15: the blind watermark (robust umbilics as seeds, one geodesic disk per seed marked in rotation-invariant
+# Zernike features: the default patches since session 20) against each attack, on the chapter's three models.
+# configs/fig8_15_triangles.yaml is the same table with the chapter's curved triangles. Needs the shared
+# collection as a data root (./umbi sets it when ../shared exists).
 #   ./umbi run configs/fig8_15.yaml  →  results/fig8_15/fig8_15.csv (largest strength with the payload
 #   recovered exactly), fig8_15_ber10.csv (BER <= 0.1) and cells.csv (BER curves, distortion per embedding)
 name: fig8_15

@@ -12,5 +12,6 @@ attacks:
   - {type: none}
 parameters:
   watermark.key: fig8.16
+  watermark.patches: triangles   # the chapter's spectral triplets, whose force this figure sweeps
   watermark.first: [10, 20, 50, 90]
   watermark.cells: [8, 32]

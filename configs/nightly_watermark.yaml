@@ -1,7 +1,7 @@
 # Nightly regression, part 2 of the suite configs/nightly*.yaml (see nightly.yaml): pipeline `watermark`,
 # embed (umbilics, partition, remesh, spectral basis, height triplets, transfer, rounds) → every attack type
 # → blind detection (the attacked mesh's umbilics, partition, remesh, read, vote), on two small closed meshes
-# of the shared collection. BER moves in steps of 1/16 (one bit of the payload): regress with
+# of the shared collection, with both kinds of patches. BER moves in steps of 1/16 (one bit of the payload): regress with
 # --absolute-column ber=0.02 lets no bit flip (and one of the Cho peer's 64).
 name: nightly_watermark
 seed: 2027
@@ -22,3 +22,4 @@ attacks:
   - {type: reorder}
 parameters:
   watermark.key: nightly
+  watermark.patches: [disks, triangles]   # the default and the chapter's curved triangles, both kept from regressing

@@ -1,7 +1,7 @@
 # The wider decision protocol (README "Session 19"): three keys × Bunny, Horse, Head × ten attacks from the mild
-# to the ones the default curved triangles lose (noise 0.05 %, 10 smoothing iterations, decimation 30 %, Loop
+# to the ones the curved triangles lose (noise 0.05 %, 10 smoothing iterations, decimation 30 %, Loop
 # subdivision, cropping 5 %): 90 attacked cells, one embedding per model and key. It compares the two kinds
-# of patches: pass `--set watermark.patches=triangles` or `=disks` (and any other parameter under test).
+# of patches: the default (disks) or `--set watermark.patches=triangles` (and any other parameter under test).
 name: sweep_attacks
 seed: 818
 output: results/sweep_attacks

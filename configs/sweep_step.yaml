@@ -17,6 +17,7 @@ attacks:
   - {type: quantization, bits: [11, 10]}
 parameters:
   watermark.key: fig8.15
+  watermark.patches: triangles   # the curved triangles' cell floor (the disks': watermark.disk_step)
   watermark.ber_threshold: 0.1
   watermark.step: [0, 0.05, 0.1]
   watermark.residual_fairing: 0   # the plane's heights, as measured (README); the default reads over a faired copy

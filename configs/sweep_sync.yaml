@@ -19,6 +19,7 @@ attacks:
   - {type: subdivision, iterations: [1], scheme: loop}
 parameters:
   watermark.key: fig8.15
+  watermark.patches: triangles   # the partition's circle patches are the curved triangles'
   watermark.ber_threshold: 0.1
   watermark.sync_fairing: [0, 5]
   partition.clip_circles: [false, true]

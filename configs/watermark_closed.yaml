@@ -1,8 +1,8 @@
 # The issue's must-hold "without attack the payload is recovered exactly on every closed mesh": the blind
 # detector from scratch on the closed meshes of the default data and the shared collection (stanford-bunny
 # is open; the shared hand.off is shadowed by the default data's hand.off of the same name, so it is not in
-# this list), one embedding each, with the defaults (since session 11 the heights are read over a faired copy,
-# watermark.residual_fairing 10 with watermark.step 0.2; the plane's heights were swept over the floor 0 / 0.05).
+# this list), one embedding each, with the defaults (geodesic disks since session 20; add
+# `--set watermark.patches=triangles` for the chapter's curved triangles).
 #   ./umbi run configs/watermark_closed.yaml  →  results/watermark_closed/cells.csv (ber, recovered, mrms_diag)
 name: watermark_closed
 seed: 815

@@ -1,12 +1,15 @@
-// bench_watermark [--disks] [MESH ...]: for each mesh (default: bunny00 and horse), the blind scheme end to end with
-// the default options — embed (umbilics, partition, remesh, height triplets, transfer, re-embedding rounds),
+// bench_watermark [--triangles] [MESH ...]: for each mesh (default: bunny00 and horse), the blind scheme end to end
+// with the default options (geodesic disks; --triangles: the chapter's curved triangles) — embed (umbilics,
+// patches, heights, features, transfer, re-embedding rounds),
 // then the blind detector from scratch — with wall seconds and peak resident memory of each, the distortion,
 // the blind BER before each re-embedding round and the detector's final BER. Where the mark is lost (own
 // lattice, transfer, re-partition, seeds) is study_sync's business.
-// The basis is computed once per level (spectral::basis_for_level); the first embed pays for it, reported apart.
+// Curved triangles: the basis is computed once per level (spectral::basis_for_level); the first embed pays for it,
+// reported apart.
 // After each mesh, one blind synchronisation of the unmarked mesh split into its phases (the embedder runs one
 // per round plus one; the detector one): seeds (smoothed copy, multi-scale curvature, selection), then the
-// partition, lattices and faired-copy references (watermark::synchronize) — where the embedding time goes.
+// patches (disks, or partition, lattices and faired-copy references: watermark::synchronize) — where the
+// embedding time goes.
 #include "bench/proc_stats.hpp"
 #include "mesh/io.hpp"
 #include "watermark/watermark.hpp"
@@ -21,11 +24,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> meshes;
   watermark::WatermarkOptions o;
   for (int i = 1; i < argc; ++i) {
-    // --disks: the geodesic disks (watermark.patches = disks) with the settings of configs/fig8_15_disks.yaml.
-    if (std::string(argv[i]) == "--disks") {
-      o.patches = watermark::Patches::kDisks;
-      o.target_agreement = 0.9;
-      o.transfer_iterations = 3;
+    if (std::string(argv[i]) == "--triangles") {
+      o.patches = watermark::Patches::kCurvedTriangles;
     } else {
       meshes.push_back(argv[i]);
     }
@@ -34,9 +34,11 @@ int main(int argc, char** argv) {
   const std::uint64_t key = 0x5eed;
   const auto payload = watermark::default_payload(key, o.payload_bits);
   double t = bench::now();
-  (void)spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
-  std::printf("basis L=%d: %.3f s (once per process; cached afterwards: %.2e s)\n", o.level, bench::now() - t,
-              [&] { const double t0 = bench::now(); (void)spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian); return bench::now() - t0; }());
+  if (o.patches == watermark::Patches::kCurvedTriangles) {
+    (void)spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian);
+    std::printf("basis L=%d: %.3f s (once per process; cached afterwards: %.2e s)\n", o.level, bench::now() - t,
+                [&] { const double t0 = bench::now(); (void)spectral::basis_for_level(o.level, o.mark.first + 3 * watermark::height_triplets(o.mark), o.laplacian); return bench::now() - t0; }());
+  }
   std::printf("%-14s %8s %6s %8s %9s %8s %9s %8s %8s %9s %9s\n", "mesh", "vertices", "seeds", "patches", "embed_s", "embed_MB",
               "detect_s", "det_MB", "mrms_%", "rounds", "blind_ber");
   for (const auto& path : meshes) {

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   }
   const std::string path = argv[1], attack = argv[2], keytext = argc > 3 ? argv[3] : "k4";
   wm::WatermarkOptions o;
+  o.patches = wm::Patches::kCurvedTriangles;  // a study of the curved triangles' alignment
   const std::uint64_t key = wm::key_from_string(keytext);
   const auto payload = wm::default_payload(key, o.payload_bits);
   const std::string cache = "/tmp/study_align_" + std::filesystem::path(path).stem().string() + "_" + keytext + ".off";

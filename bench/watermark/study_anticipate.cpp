@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   watermark::WatermarkOptions o;
+  o.patches = watermark::Patches::kCurvedTriangles;  // measured on the curved triangles (README "Session 18")
   std::vector<std::string> tests;
   int joint_rounds = 1;
   if (!study::parse_arguments(argc, argv, 3, o, tests, [&](const std::string& k, double v) {

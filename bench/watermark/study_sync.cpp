@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   }
   const std::string pert = argc > 2 ? argv[2] : "mark";
   watermark::WatermarkOptions o;
+  o.patches = watermark::Patches::kCurvedTriangles;  // a study of the curved triangles' lattices
   int refine = 0;
   o.rounds = 1;
   // Further arguments: name=value, the keys of study_options.hpp, and subdiv=N (below).

@@ -26,7 +26,7 @@ std::vector<ParamSpec> watermark_params() {
       {"watermark.step", Kind::number, d.mark.step,
        "floor of the cell width, times the band's rms coefficient: each triplet uses the largest power of two of cells (2..cells) that wide (0: always `cells`)", 0.0, 10.0, {}},
       {"watermark.target_agreement", Kind::number, d.target_agreement,
-       "embedding rounds go on until the blind detector reads the payload with this mean patch agreement (0: first exact reading)", 0.0, 1.0, {}},
+       "triangles: embedding rounds go on until the blind detector reads the payload with this mean patch agreement (0: first exact reading)", 0.0, 1.0, {}},
       {"watermark.target_patience", Kind::integer, static_cast<long long>(d.target_patience),
        "rounds after the first exact reading that may pass without a better reading before the rounds stop (-1: no limit)", -1.0, 1000.0, {}},
       {"watermark.budget_retries", Kind::integer, static_cast<long long>(d.budget_retries),
@@ -61,7 +61,7 @@ std::vector<ParamSpec> watermark_params() {
       {"watermark.detect_agreement", Kind::number, d.detect_agreement,
        "mean patch agreement from which a watermark is declared present", 0.0, 1.0, {}},
       {"watermark.transfer_iterations", Kind::integer, static_cast<long long>(d.transfer_iterations),
-       "transfers per embedding round: re-sample at the same uv, re-mark, transfer the correction", 1.0, 100.0, {}},
+       "triangles: transfers per embedding round: re-sample at the same uv, re-mark, transfer the correction", 1.0, 100.0, {}},
       {"watermark.soft_votes", Kind::boolean, d.soft_votes,
        "vote across patches with the soft sums (distance of each triplet to its cell border) instead of hard bits", {}, {}, {}},
       {"watermark.hypotheses", Kind::integer, static_cast<long long>(d.hypotheses),
@@ -88,6 +88,10 @@ std::vector<ParamSpec> watermark_params() {
       {"watermark.disk_rim_guard", Kind::number, d.disks.rim_guard, "disks: the mark fades to 0 over this fraction of the radius at the rim", 0.0, 0.5, {}},
       {"watermark.disk_iterations", Kind::integer, static_cast<long long>(d.disks.iterations),
        "disks: synthesis corrections per disk and transfer", 1.0, 1000.0, {}},
+      {"watermark.disk_target_agreement", Kind::number, d.disks.target_agreement,
+       "disks: embedding rounds go on until the blind detector reads the payload with this mean disk agreement (0: first exact reading)", 0.0, 1.0, {}},
+      {"watermark.disk_transfer_iterations", Kind::integer, static_cast<long long>(d.disks.transfer_iterations),
+       "disks: transfers per embedding round: re-sample the same grids, re-mark, transfer the correction", 1.0, 100.0, {}},
       {"partition.circle_margin", Kind::number, d.partition.circle_margin,
        "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
       {"partition.cover_radius", Kind::number, d.partition.cover_radius_percent,
@@ -138,7 +142,6 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.transfer = p.string("watermark.transfer") == "interpolate" ? watermark::Transfer::kInterpolate : watermark::Transfer::kLeastSquares;
   o.transfer_bending = p.number("watermark.transfer_bending");
   o.transfer_iterations = static_cast<int>(p.integer("watermark.transfer_iterations"));
-  if (o.transfer_iterations < 1) throw std::invalid_argument("watermark.transfer_iterations must be >= 1");
   set_sync_surface_options(p, o);
   o.partition_fairing.wavelength_percent = p.number("watermark.partition_fairing");
   o.mark.iterations = static_cast<int>(p.integer("watermark.iterations"));
@@ -160,6 +163,8 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.disks.inner_guard = p.number("watermark.disk_inner_guard");
   o.disks.rim_guard = p.number("watermark.disk_rim_guard");
   o.disks.iterations = static_cast<int>(p.integer("watermark.disk_iterations"));
+  o.disks.target_agreement = p.number("watermark.disk_target_agreement");
+  o.disks.transfer_iterations = static_cast<int>(p.integer("watermark.disk_transfer_iterations"));
   o.partition.circle_margin = p.number("partition.circle_margin");
   o.partition.cover_radius_percent = p.number("partition.cover_radius");
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));

@@ -62,6 +62,14 @@ struct DiskOptions {
   // Cell width floor, × the disk's rms feature (HeightOptions::step for the curved triangles, whose 0.2 is
   // measured on the band's coefficients, not on moduli). 0.8 recovered 28 of 90 cells against 32 at 0.5.
   double step = 0.5;
+  // The embedding rounds' aim and transfers a round for the disks (WatermarkOptions::target_agreement and
+  // transfer_iterations are the curved triangles', tuned at 0.6 and 1 on their protocols). Measured with the
+  // session-18 prototype over three keys × Bunny, Horse, Head × ten attacks (90 attacked cells, README
+  // "Session 18"): 3 transfers and target 0.8 recovered 48 against 32 with the triangles' 1 and 0.6; on the
+  // stage, 0.9 against 0.8 recovered 43 of 60 against 41 (Bunny and Head, README "Session 19"). The
+  // distortion budget (WatermarkOptions::max_mrms_percent) still ends the rounds that only raise the agreement.
+  double target_agreement = 0.9;
+  int transfer_iterations = 3;
 };
 
 // The Zernike modes of the polar grid and their analysis / synthesis.

@@ -604,6 +604,9 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
                                 std::to_string(o.payload_bits));
   if (o.rounds < 1) throw std::invalid_argument("watermark::embed: rounds must be >= 1");
   const bool disks = o.patches == Patches::kDisks;
+  const double target_agreement = disks ? o.disks.target_agreement : o.target_agreement;
+  const int transfer_iterations = disks ? o.disks.transfer_iterations : o.transfer_iterations;
+  if (transfer_iterations < 1) throw std::invalid_argument("watermark::embed: transfer_iterations must be >= 1");
   const auto basis = disks ? nullptr : basis_of(o);
   const auto layout = disks ? spectral::BitLayout{} : height_layout(key, o.mark, o.payload_bits);
   // The disks' basis only for the disks: the curved triangles do not read (or check) the disk options.
@@ -644,7 +647,7 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
     // distortion budget, whether or not this one reads the payload.
     const bool read_before = best_ber == 0 || (round > 0 && d.recovered);
     cur_dist.reset();
-    if (round > 0 && read_before && o.target_agreement > 0 && o.max_mrms_percent > 0) cur_dist = metrics::surface_distance(input, cur);
+    if (round > 0 && read_before && target_agreement > 0 && o.max_mrms_percent > 0) cur_dist = metrics::surface_distance(input, cur);
     const bool over_budget = cur_dist && cur_dist->rms_diag > o.max_mrms_percent;
     const bool better = round > 0 && (d.ber < best_ber || (d.ber == best_ber && d.agreement > best_agreement && !over_budget));
     if (!better && best_ber == 0) ++stale;
@@ -658,7 +661,7 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
       e.rounds = round;
     }
     // Stop once the blind detector reads the payload from a marked mesh (with the agreement asked for).
-    if ((round > 0 && d.recovered && d.agreement >= o.target_agreement) || over_budget || round == o.rounds ||
+    if ((round > 0 && d.recovered && d.agreement >= target_agreement) || over_budget || round == o.rounds ||
         (o.target_patience >= 0 && stale > o.target_patience)) {
       cur.V = best_V;
       break;
@@ -672,7 +675,7 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
     Mesh moved = c.mesh;
     if (disks) {
       moved.V = transfer_disks(c.mesh, s, *disk_basis, payload, disk_bits, o);
-      for (int it = 1; it < o.transfer_iterations; ++it) {
+      for (int it = 1; it < transfer_iterations; ++it) {
         s.faired = implicit_fairing(moved, o.residual_fairing);
         s.faired_normals = vertex_normals(s.faired);
         moved.V = transfer_disks(moved, s, *disk_basis, payload, disk_bits, o);
@@ -687,7 +690,7 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
         return marked;
       };
       moved.V = transfer(c.mesh, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);
-      for (int it = 1; it < o.transfer_iterations; ++it) {
+      for (int it = 1; it < transfer_iterations; ++it) {
         s.patches = lattices(moved, s.partition, o.level);
         s.reference = reference_lattices(moved, s.partition, o);
         moved.V = transfer(moved, s, mark_patches(s), o.level, o.transfer, o.transfer_bending);

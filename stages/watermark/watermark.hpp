@@ -162,9 +162,13 @@ struct WatermarkOptions {
   }();
   // Curved triangles (the chapter's patches) or geodesic disks (disks.hpp, options `disks`). Disks use the
   // seeds, sync surfaces, residual heights (residual_fairing > 0), cell rule (mark.cells, mark.strength),
-  // payload, rounds, budget and transfer settings above and below; the partition, level, band and guards
-  // are the curved triangles' alone, and the disks read one seed set (hypotheses = 0).
-  Patches patches = Patches::kCurvedTriangles;
+  // payload, rounds, budget and transfer settings above and below, except target_agreement and
+  // transfer_iterations, which are DiskOptions' own; the partition, level, band and guards are the curved
+  // triangles' alone, and the disks read one seed set (hypotheses = 0). Disks by default since session 20: on
+  // every protocol measured they recover more attacked cells at the same distortion budget (README "Session
+  // 19": ten attacks × three keys × Bunny, Horse, Head, 67 of 90 against 35, mean BER 0.046 against 0.222;
+  // the six-key protocol 71 of 72 against 61; all 18 closed meshes read).
+  Patches patches = Patches::kDisks;
   DiskOptions disks;
   int level = 5;                          // remesh level L: (2^L + 1)(2^L + 2)/2 lattice points per patch
   spectral::Laplacian laplacian = spectral::Laplacian::kCombinatorial;
@@ -193,7 +197,7 @@ struct WatermarkOptions {
   // is embedding time (bunny00: up to 4 rounds). Session 13: 0.6 recovers 55 of 72 (BER 0.045, agreement
   // 0.308), and 61 with a band of 48 (HeightOptions::components); the pair is the default since session 14
   // (with partition.min_claim_share 0.025: 61 of 72, BER 0.036, agreement 0.365; README "Session 14").
-  double target_agreement = 0.6;
+  double target_agreement = 0.6;  // the curved triangles' (the disks': DiskOptions::target_agreement)
   // Distortion budget of those extra rounds (% of the diagonal, MRMS against the input; 0 = none): once the
   // payload is read, a round whose marked mesh exceeds it ends the rounds, and such a state is kept only if it
   // reads fewer wrong bits than every state within the budget (never for its agreement alone). The rounds to
@@ -225,7 +229,8 @@ struct WatermarkOptions {
   double transfer_bending = 10.0;
   // Transfers per embedding round, ≥ 1: after the first, each re-samples the moved mesh at the same uv (same
   // partition and maps), re-marks what the lattices then read and transfers that correction, so that the mesh
-  // — not only the lattices — carries the mark at the embedder's own uv.
+  // — not only the lattices — carries the mark at the embedder's own uv. The curved triangles' (the disks':
+  // DiskOptions::transfer_iterations).
   int transfer_iterations = 1;
   // A watermark is declared present when the patches' mean agreement with the decoded payload reaches this
   // (1 = every patch reads the same payload; ≈ 1/√patches on an unmarked mesh).

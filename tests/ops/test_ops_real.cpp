@@ -202,10 +202,10 @@ TEST_F(RealOps, SlurmJobArrayMergesToTheSingleRun) {
 
 // The watermark part of the nightly (configs/nightly_watermark.yaml) in small: embed → attack → blind detect
 // on the shared collection's 3485-vertex bunny, 2 cells, one embedding round (~3 s a run). A re-run at 1
-// thread regresses against the 2-thread run with exit 0; Cayre et al.'s 4 cells instead of 32 move the medians
-// up to eight times further, so the embedding's distortion (mrms_diag, lower is better) is worse: exit 1
-// (measured, session 14: MRMS 0.028 % against 0.017 %; with 8 cells the floor of the cell width, watermark.step,
-// already makes most triplets' cells that wide, and the MRMS is the same to 2 %: not a test of anything).
+// thread regresses against the 2-thread run with exit 0; cells three times wider than the default's floor
+// (watermark.disk_step 1.5 instead of 0.5 × the disk's rms feature) move the features further, so the
+// embedding's distortion (mrms_diag, lower is better) is worse: exit 1 (measured, session 20: MRMS 0.042 %
+// against 0.035 %; watermark.cells 4 instead of 32 changes nothing here, as the floor already sets most cells).
 TEST(RealOpsWatermark, RegressAgainstItselfPassesAndAgainstAMoreVisibleMarkFails) {
   const fs::path data = UMBI_TEST_SHARED_DATA;
   if (!fs::exists(data / "bunny-libigl.off")) GTEST_SKIP() << "needs the shared collection (bunny-libigl.off) in " << data;
@@ -223,7 +223,7 @@ TEST(RealOpsWatermark, RegressAgainstItselfPassesAndAgainstAMoreVisibleMarkFails
     return (tmp / name).string();
   };
   const std::string base = run_into("base", {"--threads", "2"}), same = run_into("same", {"--threads", "1"});
-  const std::string weak = run_into("weak", {"--set", "watermark.cells=4"});
+  const std::string weak = run_into("weak", {"--set", "watermark.disk_step=1.5"});
   std::string out;
   EXPECT_EQ(run(UMBI_BINARY, {"regress", "--baseline", base, "--current", same}, &out), 0) << out;
   EXPECT_NE(out.find("2 matched"), std::string::npos) << out;

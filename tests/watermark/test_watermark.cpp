@@ -46,6 +46,7 @@ std::vector<std::vector<Vec3>> lifted_lattices(const watermark::Synchronized& s,
 watermark::Synchronized sphere_partition(const Mesh& m, int level) {
   const Topology t = Topology::build(m);
   watermark::WatermarkOptions o;
+  o.patches = watermark::Patches::kCurvedTriangles;
   o.level = level;
   return watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
 }
@@ -62,6 +63,7 @@ Mesh sphere(int vertices) {
 class Transfer : public ::testing::TestWithParam<watermark::Transfer> {
  protected:
   void SetUp() override {
+    o.patches = watermark::Patches::kCurvedTriangles;
     o.level = 4;
     s = watermark::synchronize(m, t, farthest_seeds(m, t, 12), o);
   }
@@ -314,11 +316,10 @@ TEST_P(EitherPatches, EmbeddersCheckIsTheDetectorsReading) {
   EXPECT_EQ(d.patches.size(), marked_->check.patches.size());
 }
 
-// The coarsest closed mesh of the shared collection (1502 vertices, ~30 per patch), with the key of
-// configs/watermark_closed.yaml ("0x5eed" as a string): the blind detector reads the payload only after several
-// re-embedding rounds (measured: 8, MRMS 0.048 %), which is why the default is 10 rounds; with 6 it stayed one
-// bit off. On such coarse meshes recovery still depends on the key: keys k1…k6 read it on 4 of 6 for hand-small
-// and elephant, 6 of 6 for spot (README "Watermark today").
+// The coarsest closed mesh of the shared collection (1502 vertices), with the key of configs/watermark_closed.yaml
+// ("0x5eed" as a string) and the default scheme (geodesic disks): the blind detector reads the payload only after
+// several re-embedding rounds — the mark moves the seeds, and each round re-embeds into the disks the detector
+// finds (measured: 11 rounds to the disks' agreement target, MRMS 0.048 %; the curved triangles needed 8).
 TEST(BlindRecovery, CoarseMeshReadsAfterTheReembeddingRounds) {
   const std::string path = std::string(UMBI_TEST_SHARED_DATA) + "/hand-small.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
