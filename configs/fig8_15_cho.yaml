@@ -1,4 +1,4 @@
-# The classic blind peer under the attacks of configs/fig8_15.yaml: the vertex-norm histogram watermark of
+# The classic blind peer under the very attacks of configs/fig8_15.yaml (same settings): the vertex-norm histogram watermark of
 # Cho, Prost and Jung (IEEE TSP 2007, method I, area centroid), 64 bits, calibrated to MRMS 0.05 % of the
 # diagonal.   ./umbi run configs/fig8_15_cho.yaml  →  results/fig8_15_cho/fig8_15.csv beside ours
 name: fig8_15_cho
@@ -11,9 +11,9 @@ datasets:
   - {name: Head, path: max-planck-remesh10k.obj}
 attacks:
   - {type: none}
-  - {type: noise, strength: [0.02, 0.05, 0.1, 0.15, 0.25]}
-  - {type: smoothing, iterations: [5, 10, 20, 50, 100], lambda: 0.1}
-  - {type: decimation, strength: [5, 10, 15, 20, 30, 50]}
+  - {type: noise, strength: [0.01, 0.02, 0.03, 0.04, 0.05, 0.1, 0.15, 0.25]}
+  - {type: smoothing, iterations: [1, 2, 3, 5, 10, 20, 50, 100], lambda: 0.1}
+  - {type: decimation, strength: [2, 3, 5, 10, 15, 20, 30, 50]}
   - {type: subdivision, iterations: [1], scheme: loop}
   - {type: rst}
   - {type: cropping, strength: [1, 5, 10, 20]}

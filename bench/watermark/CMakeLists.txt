@@ -15,3 +15,6 @@ target_include_directories(study_seeds PRIVATE ${CMAKE_SOURCE_DIR})
 # against held-out attacks (feasibility study).
 umbi_add_bench(study_anticipate SOURCES study_anticipate.cpp LIBS umbi_watermark umbi_attacks umbi_mesh TBB::tbb)
 target_include_directories(study_anticipate PRIVATE ${CMAKE_SOURCE_DIR})
+# Per disk of an attacked mesh: matched to the marked mesh's disk of the nearest seed, both agreements and BERs.
+umbi_add_bench(study_match SOURCES study_match.cpp LIBS umbi_watermark umbi_mesh TBB::tbb)
+target_include_directories(study_match PRIVATE ${CMAKE_SOURCE_DIR})

@@ -52,6 +52,8 @@ inline bool set_watermark_option(watermark::WatermarkOptions& o, const std::stri
   else if (k == "step") o.mark.step = v;
   else if (k == "bend") o.transfer_bending = v;
   else if (k == "resid") o.residual_fairing.wavelength_percent = v;
+  else if (k == "dstep") o.disks.step = v;
+  else if (k == "dfloor") o.disks.floor_degrees = static_cast<int>(v);
   else return false;
   return true;
 }

@@ -22,13 +22,12 @@ int main(int argc, char** argv) {
   }
   watermark::WatermarkOptions o;
   double match = 1.0;
-  for (int i = 2; i < argc; ++i) {
-    const std::string kv = argv[i];
-    const auto eq = kv.find('=');
-    const std::string k = kv.substr(0, eq);
-    const double v = std::atof(kv.c_str() + eq + 1);
-    if (k == "match") match = v;
-    else if (!study::set_watermark_option(o, k, v)) { std::fprintf(stderr, "unknown key %s\n", k.c_str()); return 2; }
+  std::vector<std::string> rest;
+  if (!study::parse_arguments(argc, argv, 2, o, rest, [&](const std::string& k, double v) { return k == "match" && (match = v, true); }))
+    return 2;
+  if (!rest.empty()) {
+    std::fprintf(stderr, "unexpected argument %s\n", rest.front().c_str());
+    return 2;
   }
   const Mesh m0 = load_mesh(argv[1]).mesh;
   const double diag = bbox_diagonal(m0);

@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
     // attack brings in one of them?
     std::vector<umbilics::Umbilic> near;
     const auto cg = canonical_order(watermark::sync_surface(m0, o));
-    auto f = o.features;
+    auto f = watermark::seed_options(o);
     f.selection_only = true;
     const auto r = umbilics::detect_robust_umbilics(cg.mesh, f);
     const auto sets = umbilics::select_hypotheses(cg.mesh, r.scales, f.select, 80);

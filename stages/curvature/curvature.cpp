@@ -938,6 +938,16 @@ void MultiScaleEstimator::Impl::evaluate(const std::vector<int>& order, double r
 
 CurvatureField MultiScaleEstimator::at_radius(double radius) const { return at_radius(radius, SamplingOptions{}); }
 
+namespace {
+// Hash of an integer grid cell (the sampled evaluation's neighbour grids).
+struct CellHash {
+  std::size_t operator()(const std::array<long long, 3>& c) const {
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(c[0]) * 73856093u) ^ (static_cast<std::uint64_t>(c[1]) * 19349663u) ^
+                                    (static_cast<std::uint64_t>(c[2]) * 83492791u));
+  }
+};
+}  // namespace
+
 CurvatureField MultiScaleEstimator::at_radius(double radius, const SamplingOptions& so) const {
   if (!(radius > 0) || !std::isfinite(radius))
     throw std::invalid_argument("curvature: radius " + std::to_string(radius) + " is not a positive number");
@@ -957,23 +967,48 @@ CurvatureField MultiScaleEstimator::at_radius(double radius, const SamplingOptio
     analyse(out, I.nref);
     return out;
   }
-  // Samples: the vertices in median-split groups of per_sample (as the clusters, median_split); each group's
-  // sample is its vertex nearest the group's centroid. Consecutive samples are close, so runs of them make
-  // compact clusters for evaluate().
-  const std::size_t group = static_cast<std::size_t>(per_sample);
-  std::vector<int> ord = I.order, samples;
+  // Samples: a greedy Poisson-disk set — no two closer than kSampleGap·h — over the vertices in order of
+  // decreasing distance from their centroid (ties by index). That order and those distances are functions of
+  // the shape alone, so a rotation, a translation or a renumbering of the mesh picks the same surface points.
+  // (Median splits along the world axes did not: rotated, the mesh got other samples and the watermark's seeds
+  // moved — test CurvatureSampling.RotationAndRenumberingPickTheSameField.) kSampleGap makes the density about
+  // one sample per h² of surface, as intended by `spacing`.
+  constexpr double kSampleGap = 0.9;
+  const double gap = kSampleGap * h, gap2 = gap * gap;
+  std::vector<int> samples;
   std::vector<char> is_sample(nv, 0);
-  median_split(I.V, ord, group, [&](std::size_t b, std::size_t e) {
-    std::sort(ord.begin() + b, ord.begin() + e);  // the centroid's rounding independent of the split order
+  {
     Vec3 c = Vec3::Zero();
-    for (std::size_t q = b; q < e; ++q) c += I.V[ord[q]];
-    c /= static_cast<double>(e - b);
-    int best = ord[b];
-    for (std::size_t q = b + 1; q < e; ++q)
-      if ((I.V[ord[q]] - c).squaredNorm() < (I.V[best] - c).squaredNorm()) best = ord[q];
-    samples.push_back(best);
-    is_sample[best] = 1;
-  });
+    for (const int v : I.order) c += I.V[v];
+    c /= static_cast<double>(I.order.size());
+    std::vector<std::pair<double, int>> by_distance;
+    by_distance.reserve(I.order.size());
+    for (const int v : I.order) by_distance.push_back({-(I.V[v] - c).squaredNorm(), v});
+    std::sort(by_distance.begin(), by_distance.end());
+    const auto cell_of = [&](const Vec3& p) {
+      return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / gap)), static_cast<long long>(std::floor(p.y() / gap)),
+                                      static_cast<long long>(std::floor(p.z() / gap))};
+    };
+    std::unordered_map<std::array<long long, 3>, std::vector<int>, CellHash> taken;
+    for (const auto& [negd, v] : by_distance) {
+      const auto cc = cell_of(I.V[v]);
+      bool free = true;
+      for (long long dx = -1; dx <= 1 && free; ++dx)
+        for (long long dy = -1; dy <= 1 && free; ++dy)
+          for (long long dz = -1; dz <= 1 && free; ++dz) {
+            const auto it = taken.find({cc[0] + dx, cc[1] + dy, cc[2] + dz});
+            if (it == taken.end()) continue;
+            for (const int q : it->second)
+              if ((I.V[q] - I.V[v]).squaredNorm() < gap2) { free = false; break; }
+          }
+      if (!free) continue;
+      taken[cc].push_back(v);
+      is_sample[v] = 1;
+    }
+    // In cluster order (I.order), so that runs of samples make compact clusters for evaluate().
+    for (const int v : I.order)
+      if (is_sample[v]) samples.push_back(v);
+  }
   I.evaluate(samples, radius, out);
   // Every other vertex: moving least squares over the samples within ρ = 2h, linear in the 3D position (T'(c)
   // is a function of the centre c in space, so samples across a thin part are as valid as those beside the
@@ -990,12 +1025,6 @@ CurvatureField MultiScaleEstimator::at_radius(double radius, const SamplingOptio
                                     static_cast<long long>(std::floor(p.z() / rho))};
   };
   using Cell = std::array<long long, 3>;
-  struct CellHash {
-    std::size_t operator()(const Cell& c) const {
-      return static_cast<std::size_t>((static_cast<std::uint64_t>(c[0]) * 73856093u) ^ (static_cast<std::uint64_t>(c[1]) * 19349663u) ^
-                                      (static_cast<std::uint64_t>(c[2]) * 83492791u));
-    }
-  };
   std::unordered_map<Cell, std::vector<int>, CellHash> grid;  // keyed by the cell itself: colliding hashes stay apart
   for (const int q : samples) grid[cell_of(I.V[q])].push_back(q);
   using Row = Eigen::Matrix<double, 7, 1>;  // the six entries of the sum (Sym order), then |B|

@@ -24,12 +24,14 @@ namespace umbi::curvature {
 // Band-limited evaluation of a scale (an approximation of eq. 8.4, unlike at_radius(radius)): T'(c) is a smooth
 // function of the ball's centre c at the scale of the radius r — moving c by δ changes the ball only in a shell
 // of width δ, and its second differences are ~ |T'|·(δ/r)² — so at radii of many edges every vertex's exact
-// value oversamples it. With spacing s > 0 the scale is evaluated exactly on samples about s·r apart (one per
-// compact group of vertices), and every other vertex gets the moving-least-squares fit (linear in 3D, over
+// value oversamples it. With spacing s > 0 the scale is evaluated exactly on samples about s·r apart (a greedy
+// Poisson-disk set, picked in an order that depends on the shape only, so that a rotation or a renumbering of
+// the mesh gives the same field), and every other vertex gets the moving-least-squares fit (linear in 3D, over
 // the samples within 2·s·r) of the samples' unnormalised sums and areas. Only where a sample would stand for
 // at least min_vertices vertices: the finer scales stay exact.
-// Off by default. Measured with s = 1/8 (bench_curvature, tune_selection, configs/sweep_keys.yaml; README,
-// "Session 13"): the 8, 16 and 32 % scales of horse 3.9×, 9.9× and 13.6× faster, the whole umbilics stage 2×,
+// Off by default here and for the feature points; on (1/8) for the watermark's seeds since session 21
+// (WatermarkOptions::features). Measured with s = 1/8 and the samples of session 13 (median splits; bench_curvature, tune_selection,
+// configs/sweep_keys.yaml; README, "Session 13"): the 8, 16 and 32 % scales of horse 3.9×, 9.9× and 13.6× faster, the whole umbilics stage 2×,
 // at a median relative difference of 1.35–1.6 % from eq. 8.4 — what the fit misses is the exact field's roughness
 // from vertex to vertex; the Fig 8.14 repeatability is unchanged within its noise (bunny00 / horse / Head mean
 // 0.79 / 0.81 / 0.78 against 0.78 / 0.82 / 0.82), but the selection moves: with the watermark's 10 %

@@ -1,5 +1,6 @@
 #include "pipelines/umbilic_nodes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -15,8 +16,11 @@ std::vector<ParamSpec> umbilic_params(const umbilics::UmbilicsOptions& d) {
       {"curvature.scales", Kind::number_list, curvature::CurvatureOptions::default_scales(),
        "radii of the normal-cycle ball, % of the bounding-box diagonal (default: t*2^i*0.01, i=1..5, t=1,10,100)", 1e-6, 100.0, {}},
       {"curvature.sample_spacing", Kind::number, d.curvature.sampling.spacing,
-       "band-limited large scales: exact samples this fraction of the radius apart, the rest interpolated (0 = exact at every vertex)",
-       0.0, 1.0, {}},
+       d.curvature.sampling.spacing < 0
+           ? "band-limited large scales: exact samples this fraction of the radius apart, the rest interpolated (0 = exact at every vertex; "
+             "-1 = the patches': 1/8 for the disks, exact for the curved triangles)"
+           : "band-limited large scales: exact samples this fraction of the radius apart, the rest interpolated (0 = exact at every vertex)",
+       std::min(0.0, d.curvature.sampling.spacing), 1.0, {}},
       {"filter.steps", Kind::integer, static_cast<long long>(d.filter.steps), "tensor filtering steps (eq. 8.16; Fig 8.6 uses 2)", 0.0, 100.0, {}},
       {"filter.nu", Kind::number, d.filter.nu, "smoothing weight nu of eq. 8.16", 0.0, 10.0, {}},
       {"umbilics.match", Kind::number, d.select.match_percent,
@@ -125,8 +129,12 @@ double SelectedUmbilics::max_abs_residual() const {
 }
 
 std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std::string& input, unsigned scope,
-                                            std::function<const Mesh&(const NodeInputs&)> mesh_of, bool selection_only) {
+                                            std::function<const Mesh&(const NodeInputs&)> mesh_of, bool selection_only,
+                                            SamplingOf sampling, std::vector<std::string> sampling_keys) {
   const std::string prep = prefix + "prep", scale = prefix + "scale", select = prefix + "select";
+  std::vector<std::string> scale_keys = selection_only ? std::vector<std::string>{"curvature.", "filter.", "umbilics."}
+                                                       : std::vector<std::string>{"curvature.", "filter."};
+  scale_keys.insert(scale_keys.end(), sampling_keys.begin(), sampling_keys.end());
   return {
       {.name = prep,
        .inputs = {input},
@@ -137,15 +145,14 @@ std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std
       {.name = scale,
        .inputs = {prep},
        .scope = engine::kNone,
-       .params = selection_only ? std::vector<std::string>{"curvature.", "filter.", "umbilics."}
-                                : std::vector<std::string>{"curvature.", "filter."},
+       .params = scale_keys,
        .replicas = [](const engine::ParamSet& p) { return static_cast<int>(p.list("curvature.scales").size()); },
-       .run = engine::typed([prep, selection_only](const NodeContext& c, const NodeInputs& in) {
+       .run = engine::typed([prep, selection_only, sampling](const NodeContext& c, const NodeInputs& in) {
          const auto& pm = in.get<PreparedMesh>(prep);
          const double pct = c.params.list("curvature.scales")[static_cast<std::size_t>(c.replica)];
          std::optional<umbilics::SelectionScales> only;
          if (selection_only) only.emplace(*pm.mesh, select_options(c.params));
-         return umbilics::umbilics_at_scale(*pm.mesh, *pm.topology, *pm.estimator, pct, sampling_options(c.params), filter_options(c.params),
+         return umbilics::umbilics_at_scale(*pm.mesh, *pm.topology, *pm.estimator, pct, sampling(c.params), filter_options(c.params),
                                             umbilics::DetectOptions{}, pm.euler, only ? &*only : nullptr);
        }),
        .cost = 3.0},

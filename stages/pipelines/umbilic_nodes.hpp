@@ -47,9 +47,12 @@ struct SelectedUmbilics {
 // Nodes "<prefix>prep", "<prefix>scale" (replicated per scale) and "<prefix>select". `mesh_of` extracts the
 // mesh from the input node's artefact. selection_only: the scale nodes that cannot change the selection
 // (umbilics::SelectionScales) return at once, `skipped` (the watermark's detector needs the selection only;
-// Fig 8.14's chain writes every scale).
+// Fig 8.14's chain writes every scale). sampling: how the scale nodes evaluate the large scales, from their
+// parameters (the watermark's depends on its patches, whose key `sampling_keys` then adds to the scale nodes').
+using SamplingOf = std::function<curvature::SamplingOptions(const engine::ParamSet&)>;
 std::vector<engine::NodeDecl> umbilic_nodes(const std::string& prefix, const std::string& input, unsigned scope,
                                             std::function<const Mesh&(const engine::NodeInputs&)> mesh_of,
-                                            bool selection_only = false);
+                                            bool selection_only = false, SamplingOf sampling = sampling_options,
+                                            std::vector<std::string> sampling_keys = {});
 
 }  // namespace umbi::app

@@ -95,7 +95,14 @@ engine::PipelineDecl watermark_pipeline() {
                      }),
                      .cost = 0.5});
   auto smoothed = [](const NodeInputs& in) -> const Mesh& { return in.get<Mesh>("att_smooth"); };
-  for (auto& n : umbilic_nodes("att_", "att_smooth", engine::kAttack, smoothed, /*selection_only=*/true))
+  // The scale nodes sample as watermark::detect does (watermark::seed_sampling: the patches decide).
+  const auto seed_sampling = [](const engine::ParamSet& p) {
+    watermark::WatermarkOptions o;
+    o.features.curvature.sampling = sampling_options(p);
+    o.patches = patches_option(p);
+    return watermark::seed_sampling(o);
+  };
+  for (auto& n : umbilic_nodes("att_", "att_smooth", engine::kAttack, smoothed, /*selection_only=*/true, seed_sampling, {"watermark.patches"}))
     p.nodes.push_back(std::move(n));
   p.nodes.push_back({.name = "detect",
                      .inputs = {"embed", "attack", "att_prep", "att_select"},

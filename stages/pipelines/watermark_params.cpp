@@ -83,6 +83,8 @@ std::vector<ParamSpec> watermark_params() {
       {"watermark.disk_min_order", Kind::integer, static_cast<long long>(d.disks.min_order),
        "disks: lowest angular order k of a Zernike feature (0: the radially symmetric modes too)", 0.0, 100.0, {}},
       {"watermark.disk_step", Kind::number, d.disks.step, "disks: floor of the cell width, times the disk's rms feature", 0.0, 10.0, {}},
+      {"watermark.disk_floor_degrees", Kind::integer, static_cast<long long>(d.disks.floor_degrees),
+       "disks: the floor's rms over the features within this many Zernike degrees of the triplet's (-1: the whole disk's)", -1.0, 100.0, {}},
       {"watermark.disk_inner_guard", Kind::number, d.disks.inner_guard,
        "disks: no mark within this fraction of the radius from the seed, full from twice it", 0.0, 0.5, {}},
       {"watermark.disk_rim_guard", Kind::number, d.disks.rim_guard, "disks: the mark fades to 0 over this fraction of the radius at the rim", 0.0, 0.5, {}},
@@ -119,6 +121,10 @@ void set_sync_surface_options(const engine::ParamSet& p, watermark::WatermarkOpt
   o.sync_fairing.passes = static_cast<int>(p.integer("watermark.sync_fairing_passes"));
 }
 
+watermark::Patches patches_option(const engine::ParamSet& p) {
+  return p.string("watermark.patches") == "disks" ? watermark::Patches::kDisks : watermark::Patches::kCurvedTriangles;
+}
+
 watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   watermark::WatermarkOptions o;
   o.payload_bits = static_cast<int>(p.integer("watermark.bits"));
@@ -152,13 +158,14 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.hypotheses = static_cast<int>(p.integer("watermark.hypotheses"));
   o.residual_fairing.wavelength_percent = p.number("watermark.residual_fairing");
   o.residual_fairing.pin_boundary = p.boolean("watermark.residual_fairing_pin");
-  o.patches = p.string("watermark.patches") == "disks" ? watermark::Patches::kDisks : watermark::Patches::kCurvedTriangles;
+  o.patches = patches_option(p);
   o.disks.radius_percent = p.number("watermark.disk_radius");
   o.disks.rings = static_cast<int>(p.integer("watermark.disk_rings"));
   o.disks.sectors = static_cast<int>(p.integer("watermark.disk_sectors"));
   o.disks.first_degree = static_cast<int>(p.integer("watermark.disk_first_degree"));
   o.disks.features = static_cast<int>(p.integer("watermark.disk_features"));
   o.disks.step = p.number("watermark.disk_step");
+  o.disks.floor_degrees = static_cast<int>(p.integer("watermark.disk_floor_degrees"));
   o.disks.min_order = static_cast<int>(p.integer("watermark.disk_min_order"));
   o.disks.inner_guard = p.number("watermark.disk_inner_guard");
   o.disks.rim_guard = p.number("watermark.disk_rim_guard");

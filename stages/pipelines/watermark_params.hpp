@@ -15,6 +15,8 @@ std::vector<engine::ParamSpec> watermark_params();
 // Options of the scheme from a parameter set holding watermark_params(); `features` is left at its defaults —
 // set it with umbilic_options() where the umbilic keys are declared (the detector gets its seeds from nodes).
 watermark::WatermarkOptions watermark_options(const engine::ParamSet& p);
+// watermark.patches alone (for nodes that declare only that key).
+watermark::Patches patches_option(const engine::ParamSet& p);
 // The keys the synchronisation copy (watermark::sync_surface) depends on, and sets them on `o`: the pipeline's
 // node that smooths the attacked mesh declares exactly these, and watermark_options() reads them the same way.
 std::vector<std::string> sync_surface_keys();

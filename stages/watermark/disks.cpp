@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -182,11 +183,21 @@ DiskReading read_triplets(const DiskBasis& b, const std::vector<std::complex<dou
                           const spectral::BitLayout* layout, const std::vector<std::uint8_t>* payload) {
   DiskReading out;
   const std::size_t nt = static_cast<std::size_t>(b.triplets());
-  // The floor of the cell width is relative to the disk's own features (scale-free, as HeightOptions::step).
-  double rms = 0;
-  for (std::size_t m = 0; m < 3 * nt; ++m) rms += std::norm(b.feature(m, a[m]));
-  rms = std::sqrt(rms / static_cast<double>(std::max<std::size_t>(1, 3 * nt)));
+  // The floor of the cell width is relative to the disk's own features (scale-free, as HeightOptions::step):
+  // all of them, or those near the triplet in degree (DiskOptions::floor_degrees).
+  const int span = b.options().floor_degrees;
+  const auto rms_of = [&](int lo, int hi) {
+    double s = 0;
+    int n = 0;
+    for (std::size_t m = 0; m < 3 * nt; ++m)
+      if (b.degree(m) >= lo && b.degree(m) <= hi) s += std::norm(b.feature(m, a[m])), ++n;
+    return std::sqrt(s / std::max(1, n));
+  };
+  const double rms_all = rms_of(std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
   for (std::size_t j = 0; j < nt; ++j) {
+    const double rms = span < 0 ? rms_all
+                                : rms_of(std::min({b.degree(3 * j), b.degree(3 * j + 1), b.degree(3 * j + 2)}) - span,
+                                         std::max({b.degree(3 * j), b.degree(3 * j + 1), b.degree(3 * j + 2)}) + span);
     std::array<std::pair<double, int>, 3> f;
     for (int c = 0; c < 3; ++c) f[c] = {b.feature(3 * j + c, a[3 * j + c]), static_cast<int>(3 * j + c)};
     std::sort(f.begin(), f.end());

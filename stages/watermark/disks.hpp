@@ -62,6 +62,14 @@ struct DiskOptions {
   // Cell width floor, × the disk's rms feature (HeightOptions::step for the curved triangles, whose 0.2 is
   // measured on the band's coefficients, not on moduli). 0.8 recovered 28 of 90 cells against 32 at 0.5.
   double step = 0.5;
+  // The rms the floor refers to: that of the features whose Zernike degree lies within `floor_degrees` of the
+  // triplet's own degrees, instead of the whole disk's (< 0). A smoothing or a re-sampling damps the high
+  // degrees more than the low ones, so against the whole disk's rms a high triplet's range shrinks, its cell
+  // count halves at a floor crossing (2 ↔ 4 cells) and its bit is read in other cells; against its neighbours
+  // in degree, damped alike, the count stays. 1, measured on the ten-attack protocol (configs/sweep_attacks.yaml,
+  // 90 attacked cells, README "Session 21"): 69 cells against 67 with the whole disk's rms (mean BER 0.034
+  // against 0.046); with the band-limited seeds (WatermarkOptions::features) 72 against 70.
+  int floor_degrees = 1;
   // The embedding rounds' aim and transfers a round for the disks (WatermarkOptions::target_agreement and
   // transfer_iterations are the curved triangles', tuned at 0.6 and 1 on their protocols). Measured with the
   // session-18 prototype over three keys × Bunny, Horse, Head × ten attacks (90 attacked cells, README
@@ -70,6 +78,13 @@ struct DiskOptions {
   // distortion budget (WatermarkOptions::max_mrms_percent) still ends the rounds that only raise the agreement.
   double target_agreement = 0.9;
   int transfer_iterations = 3;
+  // The seeds' large curvature scales band-limited at this spacing (curvature::SamplingOptions, fraction of the
+  // radius) when WatermarkOptions::features leaves it to the patches (spacing −1, the default). Measured on the
+  // ten-attack protocol (configs/sweep_attacks.yaml, 90 attacked cells, README "Session 21"): the disks read
+  // 70 cells against 67 with the exact eq. 8.4, 73 with floor_degrees 1, and a synchronisation's seeds take
+  // half the time. The curved triangles had lost by it (session 13: 46 of 72 six-key cells against 53), so
+  // they keep the exact scales.
+  double seed_sample_spacing = 0.125;
 };
 
 // The Zernike modes of the polar grid and their analysis / synthesis.
@@ -87,6 +102,7 @@ class DiskBasis {
   bool real_mode(std::size_t m) const { return modes_[m].k == 0; }
   // Angular order k and radial index n of feature m (Zernike degree k + 2n).
   std::pair<int, int> mode(std::size_t m) const { return {modes_[m].k, modes_[m].n}; }
+  int degree(std::size_t m) const { return modes_[m].k + 2 * modes_[m].n; }  // its Zernike degree
   // Grid heights that change the modes' coefficients by da, times the guard window.
   std::vector<double> synthesise(const std::vector<std::complex<double>>& da) const;
   const DiskOptions& options() const { return o_; }
@@ -95,7 +111,6 @@ class DiskBasis {
   struct Mode {
     int k, n;
   };
-  int degree(std::size_t m) const { return modes_[m].k + 2 * modes_[m].n; }
   DiskOptions o_;
   std::vector<double> r_;                   // ring radii, (i + ½) / rings
   std::vector<Mode> modes_;

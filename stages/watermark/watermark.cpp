@@ -85,6 +85,18 @@ Mesh sync_surface(const Mesh& m, const WatermarkOptions& o) {
   return m;
 }
 
+curvature::SamplingOptions seed_sampling(const WatermarkOptions& o) {
+  curvature::SamplingOptions s = o.features.curvature.sampling;
+  if (s.spacing < 0) s.spacing = o.patches == Patches::kDisks ? o.disks.seed_sample_spacing : 0.0;
+  return s;
+}
+
+umbilics::UmbilicsOptions seed_options(const WatermarkOptions& o) {
+  umbilics::UmbilicsOptions f = o.features;
+  f.curvature.sampling = seed_sampling(o);
+  return f;
+}
+
 namespace {
 
 // The seeds on the synchronisation surface `geo` (sync_surface of the mesh), in its own canonical order, as the
@@ -93,7 +105,7 @@ namespace {
 // With o.hypotheses > 0 also the alternative seed sets (umbilics::select_hypotheses), the selection first.
 std::vector<std::vector<umbilics::Umbilic>> seed_sets_on(const Mesh& geo, const WatermarkOptions& o) {
   const CanonicalMesh c = canonical_order(geo);
-  umbilics::UmbilicsOptions f = o.features;
+  umbilics::UmbilicsOptions f = seed_options(o);
   f.selection_only = true;  // the seeds are the selection; scales that cannot change it are not estimated
   umbilics::UmbilicsResult r = umbilics::detect_robust_umbilics(c.mesh, f);
   std::vector<std::vector<umbilics::Umbilic>> sets;

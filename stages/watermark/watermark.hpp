@@ -73,11 +73,15 @@ struct WatermarkOptions {
   // quarter of Head's seeds by over 1 % of the diagonal after marking (0.3 % without it) — synchronisation
   // needs stable points more than accurate ones. And one seed per 10 % neighbourhood instead of 5 %: larger
   // patches hold more vertices per lattice point (the transfer needs them; bunny-libigl's 3485 vertices made
-  // 79 patches at 5 %) and fewer seeds mean fewer that can be lost.
+  // 79 patches at 5 %) and fewer seeds mean fewer that can be lost. And a sampling of the large scales
+  // (curvature::SamplingOptions) that depends on the patches: spacing −1 means the patches' own (seed_sampling:
+  // band-limited at DiskOptions::seed_sample_spacing for the disks, exact for the curved triangles); ≥ 0 is
+  // used as given (pipeline key curvature.sample_spacing).
   umbilics::UmbilicsOptions features = [] {
     umbilics::UmbilicsOptions f;
     f.select.refine_edges = 0;
     f.select.nms_percent = 10;
+    f.curvature.sampling.spacing = -1;
     return f;
   }();
   // Synchronisation on a smoothed copy of the mesh: the umbilics are detected, and the geodesic partition and
@@ -374,6 +378,12 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
 // otherwise than by transfer()'s lattices.
 std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals, const std::vector<Eigen::Triplet<double>>& rows,
                                 const std::vector<double>& rhs, double bending);
+
+// The sampling the seeds' curvature scales are evaluated with: o.features.curvature.sampling, its spacing −1
+// resolved to the patches' own (DiskOptions::seed_sample_spacing for the disks, 0 = exact for the triangles).
+curvature::SamplingOptions seed_sampling(const WatermarkOptions& o);
+// o.features with that sampling: what detect_robust_umbilics needs to find the watermark's seeds.
+umbilics::UmbilicsOptions seed_options(const WatermarkOptions& o);
 
 // The key of a user-given string (CLI --key): hash_string, so any text is a key.
 std::uint64_t key_from_string(const std::string& key);

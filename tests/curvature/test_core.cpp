@@ -261,6 +261,36 @@ TEST(CurvatureSampling, CloseToExactAndThreadIndependent) {
   }
 }
 
+TEST(CurvatureSampling, RotationAndRenumberingPickTheSameField) {
+  // The band-limited field is a function of the shape: rotated, translated and renumbered, the mesh gets the
+  // same samples and so the same tensors (rotated), to rounding. Samples picked by median splits along the world
+  // axes were not: rotated, other vertices were exact and the interpolated ones moved by ~1 % (and with them
+  // the watermark's seeds, an RST attack being read as a re-sampling).
+  const cv::SamplingOptions kEighth{.spacing = 0.125};
+  const Mesh m = surface(syn::Shape::ellipsoid, 10000, syn::Sampling::jittered, Vec3(3, 2, 1));
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const Vec3 shift(0.3, -1.1, 2.0);
+  std::vector<int> perm(m.nv());
+  std::iota(perm.begin(), perm.end(), 0);
+  Rng rng(9);
+  for (std::size_t i = perm.size() - 1; i > 0; --i) std::swap(perm[i], perm[rng.below(i + 1)]);
+  Mesh mr;
+  mr.V.resize(m.nv());
+  for (std::size_t v = 0; v < m.nv(); ++v) mr.V[perm[v]] = R * m.V[v] + shift;
+  for (const auto& F : m.F) mr.F.push_back({perm[F[0]], perm[F[1]], perm[F[2]]});
+  const cv::MultiScaleEstimator est(m, Topology::build(m)), estr(mr, Topology::build(mr));
+  const double r = 0.32 * est.diagonal();
+  const auto f = est.at_radius(r, kEighth), fr = estr.at_radius(r, kEighth), exact = est.at_radius(r);
+  double d = 0, off = 0;
+  for (std::size_t v = 0; v < m.nv(); ++v) {
+    d = std::max(d, (R * f.tensor[v] * R.transpose() - fr.tensor[perm[v]]).norm() / f.tensor[v].norm());
+    off = std::max(off, (f.tensor[v] - exact.tensor[v]).norm() / exact.tensor[v].norm());
+  }
+  std::printf("[curvature] band-limited, rotated and renumbered: max rel diff %.2e (from eq. 8.4 itself: up to %.2e)\n", d, off);
+  EXPECT_LE(d, 1e-9);
+  EXPECT_GT(off, 1e-6);  // it is the band-limited field, not the exact one
+}
+
 // ---- conventions ------------------------------------------------------------------------------------------
 
 TEST(CurvatureConventions, SignsOrientationAndBoundary) {

@@ -5,6 +5,7 @@
 #include "mesh/random.hpp"
 #include "synthetic/synthetic.hpp"
 #include "watermark/disks.hpp"
+#include "watermark/watermark.hpp"
 
 #include <gtest/gtest.h>
 
@@ -121,6 +122,23 @@ TEST(DiskMap, SphericalCapIsMappedConformally) {
     }
     EXPECT_LT(worst, 0.03 * R) << "R " << R;  // a few percent of the radius: the mesh's edge is ~0.03
   }
+}
+
+// The seeds' sampling is the patches' own unless given: band-limited for the disks, exact eq. 8.4 for the curved
+// triangles (which lost by it), and an explicit spacing is used as it is for either.
+TEST(DiskSeeds, SamplingIsThePatchesOwnUnlessGiven) {
+  watermark::WatermarkOptions o;
+  ASSERT_LT(o.features.curvature.sampling.spacing, 0);  // left to the patches by default
+  o.patches = watermark::Patches::kDisks;
+  EXPECT_EQ(watermark::seed_sampling(o).spacing, o.disks.seed_sample_spacing);
+  EXPECT_GT(watermark::seed_options(o).curvature.sampling.spacing, 0);
+  o.patches = watermark::Patches::kCurvedTriangles;
+  EXPECT_EQ(watermark::seed_sampling(o).spacing, 0.0);
+  o.features.curvature.sampling.spacing = 0.25;
+  EXPECT_EQ(watermark::seed_sampling(o).spacing, 0.25);
+  o.patches = watermark::Patches::kDisks;
+  o.features.curvature.sampling.spacing = 0;
+  EXPECT_EQ(watermark::seed_options(o).curvature.sampling.spacing, 0.0);
 }
 
 }  // namespace

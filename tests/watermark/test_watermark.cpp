@@ -493,7 +493,7 @@ TEST_P(EitherPatches, WrongKeyReadsUnrelatedBits) {
 TEST_P(EitherPatches, UnmarkedMeshGivesNoPayload) {
   const CanonicalMesh c = canonical_order(*original_);
   const Topology t = Topology::build(c.mesh);
-  const auto s = watermark::synchronize(c.mesh, t, umbilics::detect_robust_umbilics(c.mesh, options_->features).selected, *options_);
+  const auto s = watermark::synchronize(c.mesh, t, umbilics::detect_robust_umbilics(c.mesh, watermark::seed_options(*options_)).selected, *options_);
   int detected = 0, recovered = 0;
   const int keys = 200;
   double ber_sum = 0;
