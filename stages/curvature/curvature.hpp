@@ -29,9 +29,9 @@ namespace umbi::curvature {
 // the mesh gives the same field), and every other vertex gets the moving-least-squares fit (linear in 3D, over
 // the samples within 2·s·r) of the samples' unnormalised sums and areas. Only where a sample would stand for
 // at least min_vertices vertices: the finer scales stay exact.
-// Off by default here and for the feature points; on (1/8) for the watermark's seeds since session 21
-// (WatermarkOptions::features). Measured with s = 1/8 and the samples of session 13 (median splits; bench_curvature, tune_selection,
-// configs/sweep_keys.yaml; README, "Session 13"): the 8, 16 and 32 % scales of horse 3.9×, 9.9× and 13.6× faster, the whole umbilics stage 2×,
+// Off by default here and for the feature points; on (1/8) for the seeds of the watermark's disks since session
+// 21 (watermark::seed_sampling, DiskOptions::seed_sample_spacing). Measured with s = 1/8 and session 13's samples
+// (median splits; bench_curvature, tune_selection, configs/sweep_keys.yaml; README, "Session 13"): the 8, 16 and 32 % scales of horse 3.9×, 9.9× and 13.6× faster, the whole umbilics stage 2×,
 // at a median relative difference of 1.35–1.6 % from eq. 8.4 — what the fit misses is the exact field's roughness
 // from vertex to vertex; the Fig 8.14 repeatability is unchanged within its noise (bunny00 / horse / Head mean
 // 0.79 / 0.81 / 0.78 against 0.78 / 0.82 / 0.82), but the selection moves: with the watermark's 10 %
