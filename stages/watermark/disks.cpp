@@ -186,18 +186,19 @@ DiskReading read_triplets(const DiskBasis& b, const std::vector<std::complex<dou
   // The floor of the cell width is relative to the disk's own features (scale-free, as HeightOptions::step):
   // all of them, or those near the triplet in degree (DiskOptions::floor_degrees).
   const int span = b.options().floor_degrees;
+  std::vector<double> sq(3 * nt);
+  for (std::size_t m = 0; m < sq.size(); ++m) sq[m] = std::norm(b.feature(m, a[m]));
   const auto rms_of = [&](int lo, int hi) {
     double s = 0;
     int n = 0;
-    for (std::size_t m = 0; m < 3 * nt; ++m)
-      if (b.degree(m) >= lo && b.degree(m) <= hi) s += std::norm(b.feature(m, a[m])), ++n;
+    for (std::size_t m = 0; m < sq.size(); ++m)
+      if (b.degree(m) >= lo && b.degree(m) <= hi) s += sq[m], ++n;
     return std::sqrt(s / std::max(1, n));
   };
   const double rms_all = rms_of(std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
   for (std::size_t j = 0; j < nt; ++j) {
-    const double rms = span < 0 ? rms_all
-                                : rms_of(std::min({b.degree(3 * j), b.degree(3 * j + 1), b.degree(3 * j + 2)}) - span,
-                                         std::max({b.degree(3 * j), b.degree(3 * j + 1), b.degree(3 * j + 2)}) + span);
+    // The modes are in ascending degree, so a triplet spans the degrees of its first and last feature.
+    const double rms = span < 0 ? rms_all : rms_of(b.degree(3 * j) - span, b.degree(3 * j + 2) + span);
     std::array<std::pair<double, int>, 3> f;
     for (int c = 0; c < 3; ++c) f[c] = {b.feature(3 * j + c, a[3 * j + c]), static_cast<int>(3 * j + c)};
     std::sort(f.begin(), f.end());

@@ -68,7 +68,7 @@ struct DiskOptions {
   // count halves at a floor crossing (2 ↔ 4 cells) and its bit is read in other cells; against its neighbours
   // in degree, damped alike, the count stays. 1, measured on the ten-attack protocol (configs/sweep_attacks.yaml,
   // 90 attacked cells, README "Session 21"): 69 cells against 67 with the whole disk's rms (mean BER 0.034
-  // against 0.046); with the band-limited seeds (WatermarkOptions::features) 72 against 70.
+  // against 0.046); with the band-limited seeds (seed_sample_spacing) 73 against 70.
   int floor_degrees = 1;
   // The embedding rounds' aim and transfers a round for the disks (WatermarkOptions::target_agreement and
   // transfer_iterations are the curved triangles', tuned at 0.6 and 1 on their protocols). Measured with the
