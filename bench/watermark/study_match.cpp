@@ -47,8 +47,8 @@ int main(int argc, char** argv) {
   const double tol = match * 0.01 * bbox_diagonal(a.m);
   std::vector<int> patch_of_seed(a.seeds.size(), -1);
   for (std::size_t k = 0; k < a.d.patches.size(); ++k) patch_of_seed[a.d.patches[k].seeds[0]] = static_cast<int>(k);
-  std::printf("%-5s %-9s %8s %8s %7s %8s %7s  bits (payload bit 0 first; x = differs from the payload)\n", "disk", "type", "dist%",
-              "agr_att", "ber_att", "agr_mark", "ber_mark");
+  std::printf("%-5s %-9s %5s %8s %8s %7s %8s %7s  bits (payload bit 0 first; x = differs from the payload)\n", "disk", "type", "score",
+              "dist%", "agr_att", "ber_att", "agr_mark", "ber_mark");
   int matched = 0;
   for (std::size_t k = 0; k < b.d.patches.size(); ++k) {
     const auto& u = b.seeds[b.d.patches[k].seeds[0]];
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     if (pa >= 0) ++matched;
     std::string bits;
     for (std::size_t i = 0; i < b.d.patches[k].bits.size(); ++i) bits += b.d.patches[k].bits[i] == payload[i] ? '.' : 'x';
-    std::printf("%-5zu %-9s %8s %8.3f %7.4f %8s %7s  %s\n", k, u.type_name(), best >= 0 ? std::to_string(100 * bd / bbox_diagonal(a.m)).substr(0, 6).c_str() : "new",
+    std::printf("%-5zu %-9s %5d %8s %8.3f %7.4f %8s %7s  %s\n", k, u.type_name(), u.score, best >= 0 ? std::to_string(100 * bd / bbox_diagonal(a.m)).substr(0, 6).c_str() : "new",
                 b.d.patches[k].agreement, b.d.patches[k].ber, pa >= 0 ? std::to_string(a.d.patches[pa].agreement).substr(0, 6).c_str() : "-",
                 pa >= 0 ? std::to_string(a.d.patches[pa].ber).substr(0, 6).c_str() : "-", bits.c_str());
   }

@@ -248,10 +248,12 @@ int run_embed(const WatermarkCmd& c) {
   const auto e = watermark::embed(loaded.mesh, watermark_key(p), payload, cmd_options(p));
   save_mesh(c.out, e.mesh);
   std::cout << c.in << ": " << loaded.mesh.nv() << " vertices, seeds=" << e.seeds << " patches=" << e.patches
-            << " rounds=" << e.rounds << " (kept) of " << e.round_ber.size() - 1 << " (run)";
+            << " rounds=" << e.rounds << " (kept) of " << e.rounds_run << " (run)";
   if (e.strength_retries > 0)
     std::cout << " strength=" << engine::format_number(e.strength) << " (after " << e.strength_retries
               << " embedding(s) again over watermark.max_mrms)";
+  if (e.displacement_scale != 1)
+    std::cout << " displacement_scale=" << engine::format_number(e.displacement_scale) << " (watermark.budget_scaling)";
   std::cout << "\n";
   // The blind reading before each round (round 0: the unmarked input) and of the last state: where the rounds'
   // time went, and why the kept one was kept (lowest BER, then highest agreement within watermark.max_mrms).

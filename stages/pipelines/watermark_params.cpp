@@ -33,6 +33,8 @@ std::vector<ParamSpec> watermark_params() {
        "embeddings again at strength x retry_factor while the result is over watermark.max_mrms (0: none)", 0.0, 20.0, {}},
       {"watermark.retry_factor", Kind::number, d.retry_strength_factor,
        "strength factor of each budget retry (watermark.budget_retries)", 0.05, 1.0, {}},
+      {"watermark.budget_scaling", Kind::boolean, d.budget_scaling,
+       "still over watermark.max_mrms after the retries: the displacement scaled to meet it, kept when the blind detector still reads the payload", {}, {}, {}},
       {"watermark.max_mrms", Kind::number, d.max_mrms_percent,
        "distortion budget (MRMS, % of the diagonal) of the rounds that only raise the agreement (watermark.target_agreement) and of the embedding (watermark.budget_retries; 0: none)", 0.0, 100.0, {}},
       {"watermark.strength", Kind::number, d.mark.strength,
@@ -142,6 +144,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.target_patience = static_cast<int>(p.integer("watermark.target_patience"));
   o.budget_retries = static_cast<int>(p.integer("watermark.budget_retries"));
   o.retry_strength_factor = p.number("watermark.retry_factor");
+  o.budget_scaling = p.boolean("watermark.budget_scaling");
   o.max_mrms_percent = p.number("watermark.max_mrms");
   o.mark.corner_guard = p.number("watermark.corner_guard");
   o.mark.edge_guard = p.number("watermark.edge_guard");

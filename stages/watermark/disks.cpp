@@ -250,18 +250,22 @@ std::vector<double> mark_disk(const DiskBasis& b, const std::vector<double>& h0,
   return delta;
 }
 
-void disk_rows(const Disk& d, const std::vector<Vec3>& normals, const std::vector<double>& delta,
-               std::vector<Eigen::Triplet<double>>& rows, std::vector<double>& rhs) {
-  for (std::size_t q = 0; q < d.samples.size(); ++q) {
-    const auto& w = d.samples[q].w;
+void disk_rows(const Disk& d, const std::vector<Vec3>& normals, std::vector<Eigen::Triplet<double>>& rows, int& nrows) {
+  for (const auto& sample : d.samples) {
+    const auto& w = sample.w;
     if (w.empty()) continue;
     Vec3 n = Vec3::Zero();
     for (const auto& [v, x] : w) n += x * normals[v];
     n.normalize();
-    const int row = static_cast<int>(rhs.size());
-    for (const auto& [v, x] : w) rows.emplace_back(row, v, x * normals[v].dot(n));
-    rhs.push_back(delta[q]);
+    for (const auto& [v, x] : w) rows.emplace_back(nrows, v, x * normals[v].dot(n));
+    ++nrows;
   }
+}
+
+void disk_rhs(const Disk& d, const std::vector<double>& delta, std::vector<double>& rhs) {
+  if (delta.size() != d.samples.size()) throw std::invalid_argument("watermark: one displacement per disk grid point expected");
+  for (std::size_t q = 0; q < d.samples.size(); ++q)
+    if (!d.samples[q].w.empty()) rhs.push_back(delta[q]);
 }
 
 }  // namespace umbi::watermark

@@ -76,6 +76,9 @@ struct DiskOptions {
   // "Session 18"): 3 transfers and target 0.8 recovered 48 against 32 with the triangles' 1 and 0.6; on the
   // stage, 0.9 against 0.8 recovered 43 of 60 against 41 (Bunny and Head, README "Session 19"). The
   // distortion budget (WatermarkOptions::max_mrms_percent) still ends the rounds that only raise the agreement.
+  // Since session 22 a round's transfers all solve on one factorised operator (the round's mesh and normals;
+  // watermark::NormalTransfer): 72 of 90 against 73 when each refactorised on the moved mesh, 71 with 4
+  // transfers, and horse's embedding 12.5 s instead of 20.1 s.
   double target_agreement = 0.9;
   int transfer_iterations = 3;
   // The seeds' large curvature scales band-limited at this spacing (curvature::SamplingOptions, fraction of the
@@ -153,9 +156,11 @@ spectral::TripletReading read_disk(const DiskBasis& b, const std::vector<double>
 std::vector<double> mark_disk(const DiskBasis& b, const std::vector<double>& h, const std::vector<std::uint8_t>& payload,
                               const spectral::BitLayout& layout, const HeightOptions& mark);
 
-// The least-squares rows (watermark::transfer_rows) that make m's vertices, moved along `normals`, carry the
-// grid displacement `delta` of disk d: one row per grid point inside the map, appended to rows / rhs.
-void disk_rows(const Disk& d, const std::vector<Vec3>& normals, const std::vector<double>& delta,
-               std::vector<Eigen::Triplet<double>>& rows, std::vector<double>& rhs);
+// The least-squares rows (watermark::NormalTransfer) that make m's vertices, moved along `normals`, carry a grid
+// displacement of disk d: one row per grid point inside the map, numbered from `nrows` on, appended to rows;
+// nrows is advanced past them. They depend on the grid points and the normals only, not on the displacement.
+void disk_rows(const Disk& d, const std::vector<Vec3>& normals, std::vector<Eigen::Triplet<double>>& rows, int& nrows);
+// The right-hand sides of those rows for the grid displacement `delta` of d (mark_disk), appended to rhs.
+void disk_rhs(const Disk& d, const std::vector<double>& delta, std::vector<double>& rhs);
 
 }  // namespace umbi::watermark

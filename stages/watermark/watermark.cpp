@@ -553,15 +553,24 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
   return transfer_rows(m, normals, rows, rhs, bending);
 }
 
-std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals, const std::vector<Eigen::Triplet<double>>& rows,
-                                const std::vector<double>& rhs, double bending) {
+struct NormalTransfer::Impl {
+  std::vector<Vec3> normals;
+  Eigen::SparseMatrix<double> B;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+};
+
+NormalTransfer::NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const std::vector<Eigen::Triplet<double>>& rows, int nrows,
+                               double bending)
+    : impl_(std::make_unique<Impl>()) {
   // Tikhonov weight relative to the mean diagonal of BᵀB: small enough to reproduce the mark where the mesh
   // resolves it, large enough that a vertex only weakly tied to the lattice (grazing normals) is not thrown.
   constexpr double kRidge = 0.05;
   const int nv = static_cast<int>(m.nv());
-  Eigen::SparseMatrix<double> B(static_cast<Eigen::Index>(rhs.size()), nv);
+  if (normals.size() != m.nv()) throw std::invalid_argument("watermark::transfer: one normal per vertex expected");
+  impl_->normals = std::move(normals);
+  Eigen::SparseMatrix<double>& B = impl_->B;
+  B.resize(nrows, nv);
   B.setFromTriplets(rows.begin(), rows.end());
-  const Eigen::Map<const Eigen::VectorXd> t(rhs.data(), static_cast<Eigen::Index>(rhs.size()));
   Eigen::SparseMatrix<double> N = B.transpose() * B;
   double mean_diag = 0;
   for (int v = 0; v < nv; ++v) mean_diag += N.coeff(v, v);
@@ -571,7 +580,7 @@ std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals,
   // Only the vertices in excess of the lattice points need it: on a mesh coarser than its lattices every
   // vertex is pinned, and smoothness would only fight the fit (the band's shortest wavelengths are a few
   // edges of such a mesh; the coarsest closed meshes, hand and hand-small, then no longer read).
-  const double excess = 1.0 - static_cast<double>(rhs.size()) / std::max(nv, 1);
+  const double excess = 1.0 - static_cast<double>(nrows) / std::max(nv, 1);
   if (bending > 0 && excess > 0) {
     // Thin-plate energy ∫|Δδ|² ≈ δᵀ L M⁻¹ L δ: the vertices no lattice point pins follow their neighbours
     // smoothly instead of staying put (spikes); scaled so that its trace is bending × excess times the data
@@ -584,30 +593,56 @@ std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals,
     if (trace_k > 0) N += (bending * excess * mean_diag * nv / trace_k) * K;
   }
   N += (kRidge * mean_diag) * I;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(N);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("watermark::transfer: normal equations could not be factorised");
-  const Eigen::VectorXd delta = solver.solve(B.transpose() * t);
-  std::vector<Vec3> out = m.V;
-  for (int v = 0; v < nv; ++v) out[v] += delta[v] * normals[v];
+  impl_->solver.compute(N);
+  if (impl_->solver.info() != Eigen::Success) throw std::runtime_error("watermark::transfer: normal equations could not be factorised");
+}
+
+NormalTransfer::~NormalTransfer() = default;
+NormalTransfer::NormalTransfer(NormalTransfer&&) noexcept = default;
+
+std::vector<Vec3> NormalTransfer::displace(const std::vector<Vec3>& V, const std::vector<double>& rhs) const {
+  const Impl& I = *impl_;
+  if (static_cast<Eigen::Index>(rhs.size()) != I.B.rows() || V.size() != I.normals.size())
+    throw std::invalid_argument("watermark::transfer: right-hand side or vertex count does not match the operator");
+  const Eigen::Map<const Eigen::VectorXd> t(rhs.data(), static_cast<Eigen::Index>(rhs.size()));
+  const Eigen::VectorXd delta = I.solver.solve(I.B.transpose() * t);
+  std::vector<Vec3> out = V;
+  for (std::size_t v = 0; v < out.size(); ++v) out[v] += delta[static_cast<Eigen::Index>(v)] * I.normals[v];
   return out;
 }
 
+std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals, const std::vector<Eigen::Triplet<double>>& rows,
+                                const std::vector<double>& rhs, double bending) {
+  return NormalTransfer(m, normals, rows, static_cast<int>(rhs.size()), bending).displace(m.V, rhs);
+}
+
 namespace {
-// One transfer of the disks' marks (Patches::kDisks): each disk's grid displacement (mark_disk), then all of
-// them onto m's vertices along m's normals by the least-squares core of transfer() (transfer_rows).
-std::vector<Vec3> transfer_disks(const Mesh& m, const Synchronized& s, const DiskBasis& basis, const std::vector<std::uint8_t>& payload,
-                                 const spectral::BitLayout& layout, const WatermarkOptions& o) {
+// The disks' transfer operator of one embedding round (Patches::kDisks): the least-squares rows of every disk's
+// grid points on m along m's normals (disk_rows), factorised once. The rows do not depend on the mark, so the
+// round's transfer_iterations all solve on it: the later ones correct the residual of the moved mesh along the
+// round's normals — a fixed-point iteration on the same operator, whose change with the moved mesh (a mark of
+// 0.05 % of the diagonal) is of second order. One factorisation instead of three a round: the transfers were
+// 28 % of horse's embedding CPU (README "Session 22").
+NormalTransfer disk_transfer(const Mesh& m, const Synchronized& s, double bending) {
+  const std::vector<Vec3> normals = vertex_normals(m);
+  std::vector<Eigen::Triplet<double>> rows;
+  int nrows = 0;
+  for (const Disk& d : s.disks) disk_rows(d, normals, rows, nrows);
+  return NormalTransfer(m, normals, rows, nrows, bending);
+}
+
+// The disks' marks of m (its residual heights over s.faired, m's faired copy) as the right-hand sides of
+// disk_transfer's rows: each disk's grid displacement (mark_disk), disk by disk.
+std::vector<double> disk_marks(const Mesh& m, const Synchronized& s, const DiskBasis& basis, const std::vector<std::uint8_t>& payload,
+                               const spectral::BitLayout& layout, const WatermarkOptions& o) {
   std::vector<std::vector<double>> delta(s.disks.size());
   tbb::parallel_for(std::size_t{0}, s.disks.size(), [&](std::size_t k) {
     if (!s.disks[k].samples.empty())
       delta[k] = mark_disk(basis, disk_heights(m, s.faired, s.faired_normals, s.disks[k]), payload, layout, o.mark);
   });
-  const std::vector<Vec3> normals = vertex_normals(m);
-  std::vector<Eigen::Triplet<double>> rows;
   std::vector<double> rhs;
-  for (std::size_t k = 0; k < s.disks.size(); ++k)
-    if (!delta[k].empty()) disk_rows(s.disks[k], normals, delta[k], rows, rhs);
-  return transfer_rows(m, normals, rows, rhs, o.transfer_bending);
+  for (std::size_t k = 0; k < s.disks.size(); ++k) disk_rhs(s.disks[k], delta[k], rhs);
+  return rhs;
 }
 
 Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o) {
@@ -649,7 +684,9 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
   double best_ber = 2, best_agreement = -1;
   // The distortion of the current state when the budget check measured it, and of the state kept: the final
   // report reuses it instead of measuring the same mesh again (a METRO pass each way).
-  std::optional<metrics::DistanceResult> cur_dist, best_dist;
+  // next_dist: that of the state a round has just marked, measured before its synchronisation (below).
+  std::optional<metrics::DistanceResult> cur_dist, best_dist, next_dist;
+  const bool budgeted = target_agreement > 0 && o.max_mrms_percent > 0;
   int stale = 0;  // rounds since the best state, once the payload has been read (target_patience)
   for (int round = 0;; ++round) {
     const Detection d = read_payload(c.mesh, s, key, o, &payload);
@@ -658,8 +695,9 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
     // Rounds after the first exact reading only raise the agreement (target_agreement): they stop at the
     // distortion budget, whether or not this one reads the payload.
     const bool read_before = best_ber == 0 || (round > 0 && d.recovered);
-    cur_dist.reset();
-    if (round > 0 && read_before && target_agreement > 0 && o.max_mrms_percent > 0) cur_dist = metrics::surface_distance(input, cur);
+    cur_dist = std::move(next_dist);
+    next_dist.reset();
+    if (!cur_dist && round > 0 && read_before && budgeted) cur_dist = metrics::surface_distance(input, cur);
     const bool over_budget = cur_dist && cur_dist->rms_diag > o.max_mrms_percent;
     const bool better = round > 0 && (d.ber < best_ber || (d.ber == best_ber && d.agreement > best_agreement && !over_budget));
     if (!better && best_ber == 0) ++stale;
@@ -686,11 +724,12 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
     // (s is re-synchronised below, so its lattices and faired copy can be replaced by the moved mesh's.)
     Mesh moved = c.mesh;
     if (disks) {
-      moved.V = transfer_disks(c.mesh, s, *disk_basis, payload, disk_bits, o);
+      const NormalTransfer op = disk_transfer(c.mesh, s, o.transfer_bending);
+      moved.V = op.displace(c.mesh.V, disk_marks(c.mesh, s, *disk_basis, payload, disk_bits, o));
       for (int it = 1; it < transfer_iterations; ++it) {
         s.faired = implicit_fairing(moved, o.residual_fairing);
         s.faired_normals = vertex_normals(s.faired);
-        moved.V = transfer_disks(moved, s, *disk_basis, payload, disk_bits, o);
+        moved.V = op.displace(moved.V, disk_marks(moved, s, *disk_basis, payload, disk_bits, o));
       }
     } else {
       const auto mark_patches = [&](const Synchronized& on) {
@@ -709,6 +748,17 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
       }
     }
     cur = with_canonical_positions(cur, c, moved.V);
+    ++e.rounds_run;
+    // Once the payload has been read (best_ber 0), a state over the budget can never be kept — it cannot read
+    // fewer wrong bits — and the rounds end at it: measured now, it needs no synchronisation (the seeds, most of
+    // a round; bunny00's embedding ends so). Within the budget the measure is the next reading's own.
+    if (best_ber == 0 && budgeted) {
+      next_dist = metrics::surface_distance(input, cur);
+      if (next_dist->rms_diag > o.max_mrms_percent) {
+        cur.V = best_V;
+        break;
+      }
+    }
     resynchronize();
   }
   e.mesh = std::move(cur);  // the input's vertex order and connectivity
@@ -738,6 +788,24 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
     if (t.check.ber == 0 && (e.check.ber > 0 || t.mrms_percent < e.mrms_percent)) e = std::move(t);
   }
   e.strength_retries = retries;
+  if (o.budget_scaling && o.max_mrms_percent > 0 && e.mrms_percent > o.max_mrms_percent && e.check.ber == 0) {
+    constexpr double kScaleMargin = 0.98;
+    const double alpha = kScaleMargin * o.max_mrms_percent / e.mrms_percent;
+    Mesh scaled = input;
+    for (std::size_t v = 0; v < input.nv(); ++v) scaled.V[v] = input.V[v] + alpha * (e.mesh.V[v] - input.V[v]);
+    const metrics::DistanceResult dist = metrics::surface_distance(input, scaled);
+    if (dist.rms_diag <= o.max_mrms_percent) {
+      Detection d = detect(scaled, key, o, &payload);
+      if (d.ber == 0) {
+        e.mesh = std::move(scaled);
+        e.check = std::move(d);
+        e.displacement_scale = alpha;
+        e.mrms_percent = dist.rms_diag;
+        e.hausdorff_percent = dist.hausdorff_diag;
+        e.max_displacement_percent *= alpha;
+      }
+    }
+  }
   return e;
 }
 

@@ -50,6 +50,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -213,6 +214,12 @@ struct WatermarkOptions {
   // margin; the first one read within the budget is returned (else the least distorted one read exactly).
   int budget_retries = 2;
   double retry_strength_factor = 0.7;
+  // Still over max_mrms_percent after the retries: the displacement itself scaled by the ratio of the budget
+  // to the MRMS (× 0.98; a small normal displacement moves the METRO distance almost linearly), kept when the
+  // blind detector, from scratch, still reads the payload exactly on the scaled mesh and it meets the budget.
+  // One synchronisation more, for such meshes only. The closed meshes the rounds take long to read (elephant,
+  // hand, man, 0.051–0.057 % in session 21) then meet the 0.05 % aim (README "Session 22").
+  bool budget_scaling = true;
   // Rounds after the first exact reading that may pass without a better reading (lower BER, or the same BER
   // with a higher agreement within the budget) before the rounds stop; −1 = no limit (the target, the budget or
   // `rounds` ends them). A round re-embeds into the patches the detector finds on the current state, whose
@@ -353,12 +360,16 @@ struct Embedding {
   int rounds = 0;                   // embedding rounds of the state returned (the best-read one)
   std::vector<double> round_ber;    // blind detector's BER before each re-embedding round and at the end
   std::vector<double> round_agreement;  // and its mean patch agreement
+  // Re-embedding rounds run: round_ber.size() − 1, plus one when the last round's state went over the
+  // distortion budget once the payload had been read (it could no longer be kept, so it was not read).
+  int rounds_run = 0;
   // The blind detector's reading of the mesh returned: umbilics, partition and remesh re-run from scratch on
   // it, in its own canonical order — bit for bit what detect(mesh) reads.
   Detection check;
   int seeds = 0, patches = 0;       // of the first round (on the original); patches: curved triangles or disks
   double strength = 1;              // mark.strength of the embedding returned (WatermarkOptions::budget_retries)
   int strength_retries = 0;         // embeddings run again at a smaller strength
+  double displacement_scale = 1;    // factor of the displacement returned (WatermarkOptions::budget_scaling)
   // Distortion against the input (engine metrics, METRO), % of the input's bounding-box diagonal.
   double mrms_percent = 0, hausdorff_percent = 0, max_displacement_percent = 0;
 };
@@ -372,10 +383,26 @@ Embedding embed(const Mesh& m, std::uint64_t key, const std::vector<std::uint8_t
 // WatermarkOptions::transfer_bending.
 std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vector<std::vector<Vec3>>& marked, int level,
                            Transfer mode = Transfer::kInterpolate, double bending = 0.0);
-// The least-squares core of kLeastSquares: row r of `rows` (entries (r, vertex, weight)) says that moving the
-// vertices along their `normals` by δ moves a surface point along its own normal by Σ weight·δ, which must
-// equal rhs[r]; solved with the thin-plate term `bending` and a small ridge, as above. For patches sampled
-// otherwise than by transfer()'s lattices.
+// The least-squares core of kLeastSquares, factorised once: row r of `rows` (entries (r, vertex, weight)) says
+// that moving the vertices of m along their `normals` by δ moves a surface point along its own normal by
+// Σ weight·δ, which must equal rhs[r]; solved with the thin-plate term `bending` (on m's cotan Laplacian) and a
+// small ridge, as above. For patches sampled otherwise than by transfer()'s lattices, and for several
+// right-hand sides on one operator (the disks' transfers within an embedding round: their rows depend on the
+// disks' grid points and the normals only, not on the marks).
+class NormalTransfer {
+ public:
+  NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const std::vector<Eigen::Triplet<double>>& rows, int nrows, double bending);
+  ~NormalTransfer();
+  NormalTransfer(NormalTransfer&&) noexcept;
+  // V (positions of m's vertices, possibly moved since) moved along the operator's normals by the least-squares δ
+  // of rhs (one value per row).
+  std::vector<Vec3> displace(const std::vector<Vec3>& V, const std::vector<double>& rhs) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+// NormalTransfer(m, normals, rows, rhs.size(), bending).displace(m.V, rhs).
 std::vector<Vec3> transfer_rows(const Mesh& m, const std::vector<Vec3>& normals, const std::vector<Eigen::Triplet<double>>& rows,
                                 const std::vector<double>& rhs, double bending);
 

@@ -270,6 +270,31 @@ TEST_F(BlindRoundTrip, BudgetRetriesLowerTheStrengthOnlyOverTheBudget) {
               e0.mrms_percent);
 }
 
+// budget_scaling: over the budget, the displacement is scaled down to meet it — exactly the embedding's own
+// displacement times the reported factor — and kept only because the blind detector, from scratch, still reads
+// the payload there.
+TEST_F(BlindRoundTrip, BudgetScalingMeetsTheBudgetWhereTheDetectorStillReads) {
+  watermark::WatermarkOptions o = *options_;
+  o.target_agreement = 0;  // one exact reading: the budget then changes no round
+  o.budget_retries = 0;
+  o.max_mrms_percent = 0;
+  const auto e0 = watermark::embed(*original_, key_, *payload_, o);
+  ASSERT_EQ(e0.check.ber, 0.0);
+  EXPECT_EQ(e0.displacement_scale, 1.0);
+  o.max_mrms_percent = 0.9 * e0.mrms_percent;
+  const auto e = watermark::embed(*original_, key_, *payload_, o);
+  ASSERT_LT(e.displacement_scale, 1.0) << "the 10 % smaller displacement no longer read (blind BER " << e.check.ber << ")";
+  EXPECT_NEAR(e.displacement_scale, 0.98 * 0.9, 1e-12);
+  EXPECT_LE(e.mrms_percent, o.max_mrms_percent);
+  EXPECT_GT(e.mrms_percent, 0.8 * e0.mrms_percent);  // METRO nearly linear in the displacement
+  for (std::size_t v = 0; v < original_->nv(); ++v)
+    ASSERT_EQ(e.mesh.V[v], original_->V[v] + e.displacement_scale * (e0.mesh.V[v] - original_->V[v])) << v;
+  const auto d = watermark::detect(e.mesh, key_, o, payload_);
+  EXPECT_EQ(d.ber, 0.0);
+  EXPECT_EQ(d.bits, e.check.bits);
+  std::printf("budget scaling: MRMS %.4f %% -> %.4f %% (x %.3f), blind BER 0\n", e0.mrms_percent, e.mrms_percent, e.displacement_scale);
+}
+
 // target_patience 0 stops the rounds at the first reading, after the payload has been read, that is no better
 // than the best so far: the same rounds as without a limit up to there (a prefix of its readings), and the
 // state kept is the best of that prefix.
