@@ -2,7 +2,8 @@
 // (their own seeds); each disk of the attacked mesh is matched to the marked mesh's disk whose seed is
 // nearest (same type, within match=P % of the diagonal, default 1), and printed with both agreements and BERs,
 // so a lost payload can be told apart as new seeds (unmatched disks reading noise) or as matched disks whose
-// features the attack moved. Keys: match=P and those of study_options.hpp.
+// features the attack moved. Keys: match=P, mslack=N (the marked mesh's seeds selected with score_slack N: is a
+// new seed a near miss of its selection?) and those of study_options.hpp.
 #include "study_options.hpp"
 #include "mesh/io.hpp"
 #include "watermark/watermark.hpp"
@@ -20,9 +21,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   watermark::WatermarkOptions o;
-  double match = 1.0;
+  double match = 1.0, mslack = -1;
   std::vector<std::string> rest;
-  if (!study::parse_arguments(argc, argv, 4, o, rest, [&](const std::string& k, double v) { return k == "match" && (match = v, true); }))
+  if (!study::parse_arguments(argc, argv, 4, o, rest, [&](const std::string& k, double v) {
+        return (k == "match" && (match = v, true)) || (k == "mslack" && (mslack = v, true));
+      }))
     return 2;
   if (!rest.empty()) {
     std::fprintf(stderr, "unexpected argument %s\n", rest.front().c_str());
@@ -35,15 +38,17 @@ int main(int argc, char** argv) {
     std::vector<umbilics::Umbilic> seeds;
     watermark::Detection d;
   };
-  const auto read = [&](const char* path) {
+  const auto read = [&](const char* path, bool marked) {
     Read r;
     r.m = load_mesh(path).mesh;
-    r.seeds = watermark::sync_seeds(r.m, o);
+    watermark::WatermarkOptions so = o;
+    if (marked && mslack >= 0) so.features.select.score_slack = static_cast<int>(mslack);
+    r.seeds = watermark::sync_seeds(r.m, so);
     r.d = watermark::detect_with_seeds(r.m, r.seeds, key, o, &payload);
     std::printf("%s: %zu seeds, %zu patches, agreement %.3f, ber %.4f\n", path, r.seeds.size(), r.d.patches.size(), r.d.agreement, r.d.ber);
     return r;
   };
-  const Read a = read(argv[1]), b = read(argv[2]);
+  const Read a = read(argv[1], true), b = read(argv[2], false);
   const double tol = match * 0.01 * bbox_diagonal(a.m);
   std::vector<int> patch_of_seed(a.seeds.size(), -1);
   for (std::size_t k = 0; k < a.d.patches.size(); ++k) patch_of_seed[a.d.patches[k].seeds[0]] = static_cast<int>(k);
