@@ -3,9 +3,11 @@
 // nearest (same type, within match=P % of the diagonal, default 1), and printed with both agreements and BERs,
 // so a lost payload can be told apart as new seeds (unmatched disks reading noise) or as matched disks whose
 // features the attack moved. Keys: match=P, mslack=N (the marked mesh's seeds selected with score_slack N: is a
-// new seed a near miss of its selection?) and those of study_options.hpp.
+// new seed a near miss of its selection?), transport=1 (also read the attacked mesh with the marked mesh's seeds
+// carried over by closest point: the attack's cost to the features alone) and those of study_options.hpp.
 #include "study_options.hpp"
 #include "mesh/io.hpp"
+#include "metrics/bvh.hpp"
 #include "watermark/watermark.hpp"
 
 #include <cstdio>
@@ -21,10 +23,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   watermark::WatermarkOptions o;
-  double match = 1.0, mslack = -1;
+  double match = 1.0, mslack = -1, transport = 0;
   std::vector<std::string> rest;
   if (!study::parse_arguments(argc, argv, 4, o, rest, [&](const std::string& k, double v) {
-        return (k == "match" && (match = v, true)) || (k == "mslack" && (mslack = v, true));
+        return (k == "match" && (match = v, true)) || (k == "mslack" && (mslack = v, true)) || (k == "transport" && (transport = v, true));
       }))
     return 2;
   if (!rest.empty()) {
@@ -72,5 +74,24 @@ int main(int argc, char** argv) {
                 pa >= 0 ? std::to_string(a.d.patches[pa].ber).substr(0, 6).c_str() : "-", bits.c_str());
   }
   std::printf("matched %d of %zu attacked disks (%zu marked)\n", matched, b.d.patches.size(), a.d.patches.size());
+  if (transport != 0) {
+    // The marked mesh's own seeds carried to the attacked mesh (closest point on its synchronisation surface):
+    // what the disks read where the seeds did not move — the attack's cost to the features alone.
+    const Mesh geo = watermark::sync_surface(b.m, o);
+    const metrics::TriangleBVH bvh(geo);
+    std::vector<umbilics::Umbilic> carried = a.seeds;
+    for (auto& u : carried) {
+      const auto h = bvh.closest(u.position);
+      u.triangle = h.face;
+      u.barycentric = h.barycentric;
+      u.position = h.point;
+    }
+    const auto d = watermark::detect_with_seeds(b.m, carried, key, o, &payload);
+    std::printf("with the marked seeds carried over: agreement %.3f, ber %.4f; per disk (marked disk: ber carried / ber marked):", d.agreement,
+                d.ber);
+    for (std::size_t k = 0; k < d.patches.size(); ++k) std::printf(" %d:%.3f/%.3f", d.patches[k].seeds[0], d.patches[k].ber,
+                                                                     a.d.patches[static_cast<std::size_t>(patch_of_seed[d.patches[k].seeds[0]])].ber);
+    std::printf("\n");
+  }
   return 0;
 }

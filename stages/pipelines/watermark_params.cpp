@@ -96,6 +96,8 @@ std::vector<ParamSpec> watermark_params() {
        "disks: embedding rounds go on until the blind detector reads the payload with this mean disk agreement (0: first exact reading)", 0.0, 1.0, {}},
       {"watermark.disk_transfer_iterations", Kind::integer, static_cast<long long>(d.disks.transfer_iterations),
        "disks: transfers per embedding round: re-sample the same grids, re-mark, transfer the correction", 1.0, 100.0, {}},
+      {"watermark.disk_transfer_support_rings", Kind::integer, static_cast<long long>(d.disks.transfer_support_rings),
+       "disks: the transfers move the disks' vertices and this many rings of faces around them (-1: every vertex)", -1.0, 1000.0, {}},
       {"partition.circle_margin", Kind::number, d.partition.circle_margin,
        "geodesic circle radius around a centroid, multiple of its farthest seed's distance", 1.0, 10.0, {}},
       {"partition.cover_radius", Kind::number, d.partition.cover_radius_percent,
@@ -175,6 +177,7 @@ watermark::WatermarkOptions watermark_options(const engine::ParamSet& p) {
   o.disks.iterations = static_cast<int>(p.integer("watermark.disk_iterations"));
   o.disks.target_agreement = p.number("watermark.disk_target_agreement");
   o.disks.transfer_iterations = static_cast<int>(p.integer("watermark.disk_transfer_iterations"));
+  o.disks.transfer_support_rings = static_cast<int>(p.integer("watermark.disk_transfer_support_rings"));
   o.partition.circle_margin = p.number("partition.circle_margin");
   o.partition.cover_radius_percent = p.number("partition.cover_radius");
   o.partition.max_virtual_rounds = static_cast<int>(p.integer("partition.virtual_rounds"));

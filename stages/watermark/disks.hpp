@@ -81,6 +81,11 @@ struct DiskOptions {
   // transfers, and horse's embedding 12.5 s instead of 20.1 s.
   double target_agreement = 0.9;
   int transfer_iterations = 3;
+  // The transfers' unknowns: the vertices of the disks' faces and this many rings of faces around them, δ = 0
+  // beyond (NormalTransfer support_rings; −1 = every vertex). The thin-plate term lets the displacement die
+  // out within a few rings (test DiskTransfer.SupportRestrictedSolveMatchesTheWholeMesh: 4e-3 of its maximum
+  // at 8 rings, 2e-5 at 16); the factorisation, most of a round's transfer time, then covers only the disks.
+  int transfer_support_rings = 16;
   // The seeds' large curvature scales band-limited at this spacing (curvature::SamplingOptions, fraction of the
   // radius) when WatermarkOptions::features leaves it to the patches (spacing −1, the default). Measured on the
   // ten-attack protocol (configs/sweep_attacks.yaml, 90 attacked cells, README "Session 21"): the disks read

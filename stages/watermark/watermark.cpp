@@ -555,12 +555,31 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
 
 struct NormalTransfer::Impl {
   std::vector<Vec3> normals;
+  std::vector<int> active;  // the unknowns' vertices (support_rings); empty: every vertex
   Eigen::SparseMatrix<double> B;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
 };
 
+namespace {
+// The vertices the rows reference, grown by `rings` rings of faces; ascending.
+std::vector<int> row_support(const Mesh& m, const std::vector<Eigen::Triplet<double>>& rows, int rings) {
+  std::vector<char> in(m.nv(), 0);
+  for (const auto& r : rows) in[static_cast<std::size_t>(r.col())] = 1;
+  for (int k = 0; k < rings; ++k) {
+    std::vector<char> next = in;
+    for (const Face& f : m.F)
+      if (in[f[0]] || in[f[1]] || in[f[2]]) next[f[0]] = next[f[1]] = next[f[2]] = 1;
+    in = std::move(next);
+  }
+  std::vector<int> out;
+  for (std::size_t v = 0; v < in.size(); ++v)
+    if (in[v]) out.push_back(static_cast<int>(v));
+  return out;
+}
+}  // namespace
+
 NormalTransfer::NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const std::vector<Eigen::Triplet<double>>& rows, int nrows,
-                               double bending)
+                               double bending, int support_rings)
     : impl_(std::make_unique<Impl>()) {
   // Tikhonov weight relative to the mean diagonal of BᵀB: small enough to reproduce the mark where the mesh
   // resolves it, large enough that a vertex only weakly tied to the lattice (grazing normals) is not thrown.
@@ -568,14 +587,34 @@ NormalTransfer::NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const s
   const int nv = static_cast<int>(m.nv());
   if (normals.size() != m.nv()) throw std::invalid_argument("watermark::transfer: one normal per vertex expected");
   impl_->normals = std::move(normals);
+  if (support_rings >= 0) {
+    impl_->active = row_support(m, rows, support_rings);
+    if (static_cast<int>(impl_->active.size()) == nv) impl_->active.clear();
+  }
+  const std::vector<int>& active = impl_->active;
+  // Unknown j: vertex active[j] (all vertices when `active` is empty). The weights below are those of the
+  // whole mesh's system, so that the restricted one is exactly it with δ = 0 off the support.
+  const int na = active.empty() ? nv : static_cast<int>(active.size());
+  std::vector<int> local;
+  if (!active.empty()) {
+    local.assign(m.nv(), -1);
+    for (int j = 0; j < na; ++j) local[static_cast<std::size_t>(active[j])] = j;
+  }
   Eigen::SparseMatrix<double>& B = impl_->B;
-  B.resize(nrows, nv);
-  B.setFromTriplets(rows.begin(), rows.end());
+  B.resize(nrows, na);
+  if (active.empty()) {
+    B.setFromTriplets(rows.begin(), rows.end());
+  } else {
+    std::vector<Eigen::Triplet<double>> mapped;
+    mapped.reserve(rows.size());
+    for (const auto& r : rows) mapped.emplace_back(r.row(), local[static_cast<std::size_t>(r.col())], r.value());
+    B.setFromTriplets(mapped.begin(), mapped.end());
+  }
   Eigen::SparseMatrix<double> N = B.transpose() * B;
   double mean_diag = 0;
-  for (int v = 0; v < nv; ++v) mean_diag += N.coeff(v, v);
+  for (int v = 0; v < na; ++v) mean_diag += N.coeff(v, v);
   mean_diag = std::max(mean_diag / std::max(nv, 1), 1e-30);
-  Eigen::SparseMatrix<double> I(nv, nv);
+  Eigen::SparseMatrix<double> I(na, na);
   I.setIdentity();
   // Only the vertices in excess of the lattice points need it: on a mesh coarser than its lattices every
   // vertex is pinned, and smoothness would only fight the fit (the band's shortest wavelengths are a few
@@ -586,11 +625,27 @@ NormalTransfer::NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const s
     // smoothly instead of staying put (spikes); scaled so that its trace is bending × excess times the data
     // term's.
     const CotanLaplacian op = cotan_laplacian(m);
-    const Eigen::SparseMatrix<double> K =
-        Eigen::SparseMatrix<double>(op.stiffness.transpose()) * (op.mass.cwiseInverse().asDiagonal() * op.stiffness);
-    double trace_k = 0;
-    for (int v = 0; v < nv; ++v) trace_k += K.coeff(v, v);
-    if (trace_k > 0) N += (bending * excess * mean_diag * nv / trace_k) * K;
+    if (active.empty()) {
+      const Eigen::SparseMatrix<double> K =
+          Eigen::SparseMatrix<double>(op.stiffness.transpose()) * (op.mass.cwiseInverse().asDiagonal() * op.stiffness);
+      double trace_k = 0;
+      for (int v = 0; v < nv; ++v) trace_k += K.coeff(v, v);
+      if (trace_k > 0) N += (bending * excess * mean_diag * nv / trace_k) * K;
+    } else {
+      // K restricted to the support, K_AA = L_Aᵀ M⁻¹ L_A with L_A the support's columns of L; the whole
+      // trace of K (the weight's reference) is Σ L_iv² / m_i over every entry of L.
+      double trace_k = 0;
+      std::vector<Eigen::Triplet<double>> cols;
+      for (int c = 0; c < op.stiffness.outerSize(); ++c)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(op.stiffness, c); it; ++it) {
+          trace_k += it.value() * it.value() / op.mass[it.row()];
+          if (local[static_cast<std::size_t>(c)] >= 0) cols.emplace_back(static_cast<int>(it.row()), local[static_cast<std::size_t>(c)], it.value());
+        }
+      Eigen::SparseMatrix<double> LA(nv, na);
+      LA.setFromTriplets(cols.begin(), cols.end());
+      const Eigen::SparseMatrix<double> K = Eigen::SparseMatrix<double>(LA.transpose()) * (op.mass.cwiseInverse().asDiagonal() * LA);
+      if (trace_k > 0) N += (bending * excess * mean_diag * nv / trace_k) * K;
+    }
   }
   N += (kRidge * mean_diag) * I;
   impl_->solver.compute(N);
@@ -600,6 +655,8 @@ NormalTransfer::NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const s
 NormalTransfer::~NormalTransfer() = default;
 NormalTransfer::NormalTransfer(NormalTransfer&&) noexcept = default;
 
+int NormalTransfer::unknowns() const { return static_cast<int>(impl_->B.cols()); }
+
 std::vector<Vec3> NormalTransfer::displace(const std::vector<Vec3>& V, const std::vector<double>& rhs) const {
   const Impl& I = *impl_;
   if (static_cast<Eigen::Index>(rhs.size()) != I.B.rows() || V.size() != I.normals.size())
@@ -607,7 +664,10 @@ std::vector<Vec3> NormalTransfer::displace(const std::vector<Vec3>& V, const std
   const Eigen::Map<const Eigen::VectorXd> t(rhs.data(), static_cast<Eigen::Index>(rhs.size()));
   const Eigen::VectorXd delta = I.solver.solve(I.B.transpose() * t);
   std::vector<Vec3> out = V;
-  for (std::size_t v = 0; v < out.size(); ++v) out[v] += delta[static_cast<Eigen::Index>(v)] * I.normals[v];
+  for (Eigen::Index j = 0; j < delta.size(); ++j) {
+    const std::size_t v = I.active.empty() ? static_cast<std::size_t>(j) : static_cast<std::size_t>(I.active[static_cast<std::size_t>(j)]);
+    out[v] += delta[j] * I.normals[v];
+  }
   return out;
 }
 
@@ -623,12 +683,12 @@ namespace {
 // round's normals — a fixed-point iteration on the same operator, whose change with the moved mesh (a mark of
 // 0.05 % of the diagonal) is of second order. One factorisation instead of three a round: the transfers were
 // 28 % of horse's embedding CPU (README "Session 22").
-NormalTransfer disk_transfer(const Mesh& m, const Synchronized& s, double bending) {
+NormalTransfer disk_transfer(const Mesh& m, const Synchronized& s, double bending, int support_rings) {
   const std::vector<Vec3> normals = vertex_normals(m);
   std::vector<Eigen::Triplet<double>> rows;
   int nrows = 0;
   for (const Disk& d : s.disks) disk_rows(d, normals, rows, nrows);
-  return NormalTransfer(m, normals, rows, nrows, bending);
+  return NormalTransfer(m, normals, rows, nrows, bending, support_rings);
 }
 
 // The disks' marks of m (its residual heights over s.faired, m's faired copy) as the right-hand sides of
@@ -724,7 +784,7 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
     // (s is re-synchronised below, so its lattices and faired copy can be replaced by the moved mesh's.)
     Mesh moved = c.mesh;
     if (disks) {
-      const NormalTransfer op = disk_transfer(c.mesh, s, o.transfer_bending);
+      const NormalTransfer op = disk_transfer(c.mesh, s, o.transfer_bending, o.disks.transfer_support_rings);
       moved.V = op.displace(c.mesh.V, disk_marks(c.mesh, s, *disk_basis, payload, disk_bits, o));
       for (int it = 1; it < transfer_iterations; ++it) {
         s.faired = implicit_fairing(moved, o.residual_fairing);

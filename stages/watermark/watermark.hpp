@@ -391,9 +391,13 @@ std::vector<Vec3> transfer(const Mesh& m, const Synchronized& s, const std::vect
 // disks' grid points and the normals only, not on the marks).
 class NormalTransfer {
  public:
-  NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const std::vector<Eigen::Triplet<double>>& rows, int nrows, double bending);
+  // support_rings ≥ 0: only the vertices the rows reference and `support_rings` rings of faces around them
+  // move (δ = 0 elsewhere, the same system otherwise); −1: every vertex is an unknown.
+  NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const std::vector<Eigen::Triplet<double>>& rows, int nrows, double bending,
+                 int support_rings = -1);
   ~NormalTransfer();
   NormalTransfer(NormalTransfer&&) noexcept;
+  int unknowns() const;  // vertices that may move
   // V (positions of m's vertices, possibly moved since) moved along the operator's normals by the least-squares δ
   // of rhs (one value per row).
   std::vector<Vec3> displace(const std::vector<Vec3>& V, const std::vector<double>& rhs) const;

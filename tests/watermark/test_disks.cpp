@@ -202,6 +202,53 @@ TEST(DiskTransfer, CorrectionsOnOneOperatorConvergeToTheGridDisplacement) {
   EXPECT_THROW(op.displace(V, std::vector<double>(static_cast<std::size_t>(nrows) + 1, 0.0)), std::invalid_argument);
 }
 
+// The solve restricted to the rows' vertices and a few rings around them (NormalTransfer support_rings, what
+// the disks use) is the whole mesh's solve with δ = 0 off the support: the thin-plate term makes the
+// displacement decay within a few rings of the last pinned vertex, so the two agree closely, and with rings
+// enough to cover the mesh the restriction is the whole system, bit for bit.
+TEST(DiskTransfer, SupportRestrictedSolveMatchesTheWholeMesh) {
+  synthetic::SurfaceOptions so;
+  so.shape = synthetic::Shape::sphere;
+  so.vertices = 20000;
+  const Mesh m = synthetic::make_surface(so);
+  const Topology t = Topology::build(m);
+  const watermark::DiskOptions o;
+  umbilics::Umbilic u;
+  const auto p = geodesic::vertex_point(m, t, 17);
+  u.triangle = p.face;
+  u.barycentric = p.barycentric;
+  const watermark::Disk d = watermark::build_disk(m, t, u, 0.6, o);
+  const std::vector<Vec3> normals = vertex_normals(m);
+  std::vector<Eigen::Triplet<double>> rows;
+  int nrows = 0;
+  watermark::disk_rows(d, normals, rows, nrows);
+  std::vector<double> target(d.samples.size()), rhs;
+  for (std::size_t q = 0; q < target.size(); ++q) target[q] = 1e-3 * std::sin(0.37 * static_cast<double>(q));  // rough: the hard case
+  watermark::disk_rhs(d, target, rhs);
+  const double bending = 1.0;
+  const watermark::NormalTransfer whole(m, normals, rows, nrows, bending);
+  const auto full = whole.displace(m.V, rhs);
+  double full_max = 0;
+  for (std::size_t v = 0; v < m.nv(); ++v) full_max = std::max(full_max, (full[v] - m.V[v]).norm());
+  ASSERT_GT(full_max, 0.0);
+  double prev = 1e300;
+  for (int rings : {2, 4, 8, 16}) {
+    const watermark::NormalTransfer part(m, normals, rows, nrows, bending, rings);
+    const auto got = part.displace(m.V, rhs);
+    double diff = 0;
+    for (std::size_t v = 0; v < m.nv(); ++v) diff = std::max(diff, (got[v] - full[v]).norm());
+    std::printf("support %d rings: %d of %zu vertices move, max |δ − δ_whole| / max |δ_whole| = %.2e\n", rings, part.unknowns(), m.nv(),
+                diff / full_max);
+    EXPECT_LT(part.unknowns(), static_cast<int>(m.nv()) / 4);
+    EXPECT_LT(diff, prev);  // more rings, closer
+    prev = diff;
+    if (rings == 8) EXPECT_LT(diff, 0.01 * full_max);
+  }
+  const watermark::NormalTransfer all(m, normals, rows, nrows, bending, 100000);
+  EXPECT_EQ(all.unknowns(), static_cast<int>(m.nv()));
+  EXPECT_EQ(all.displace(m.V, rhs), full);
+}
+
 // The seeds' sampling is the patches' own unless given: band-limited for the disks, exact eq. 8.4 for the curved
 // triangles (which lost by it), and an explicit spacing is used as it is for either.
 TEST(DiskSeeds, SamplingIsThePatchesOwnUnlessGiven) {
