@@ -705,7 +705,17 @@ std::vector<double> disk_marks(const Mesh& m, const Synchronized& s, const DiskB
   return rhs;
 }
 
-Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o) {
+// The blind synchronisation of the unmarked input (round 0), which does not depend on the strength: the budget
+// retries (embed) start from it instead of computing it again.
+struct RoundZero {
+  bool ready = false;
+  CanonicalMesh c;
+  Topology t;
+  Synchronized s;
+};
+
+Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o,
+                     RoundZero& zero) {
   if (static_cast<int>(payload.size()) != o.payload_bits)
     throw std::invalid_argument("watermark::embed: payload has " + std::to_string(payload.size()) + " bits, payload_bits is " +
                                 std::to_string(o.payload_bits));
@@ -731,7 +741,14 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
     t = Topology::build(c.mesh);
     s = blind_synchronize(c.mesh, t, o);
   };
-  resynchronize();
+  if (zero.ready) {
+    c = zero.c;
+    t = zero.t;
+    s = zero.s;
+  } else {
+    resynchronize();
+    zero = {true, c, t, s};
+  }
   Embedding e;
   e.payload = payload;
   e.seeds = static_cast<int>(s.seeds.size());
@@ -833,7 +850,8 @@ Embedding embed_once(const Mesh& input, std::uint64_t key, const std::vector<std
 }  // namespace
 
 Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uint8_t>& payload, const WatermarkOptions& o) {
-  Embedding e = embed_once(input, key, payload, o);
+  RoundZero zero;
+  Embedding e = embed_once(input, key, payload, o, zero);
   e.strength = o.mark.strength;
   // Over the budget (budget_retries): again from the input with a smaller margin. The detector does not need
   // the strength (it reads cells, whose widths the step fixes), so this stays blind. Kept: the first embedding
@@ -843,7 +861,7 @@ Embedding embed(const Mesh& input, std::uint64_t key, const std::vector<std::uin
   while (retries < o.budget_retries && o.max_mrms_percent > 0 && e.mrms_percent > o.max_mrms_percent) {
     ++retries;
     r.mark.strength *= o.retry_strength_factor;
-    Embedding t = embed_once(input, key, payload, r);
+    Embedding t = embed_once(input, key, payload, r, zero);
     t.strength = r.mark.strength;
     if (t.check.ber == 0 && (e.check.ber > 0 || t.mrms_percent < e.mrms_percent)) e = std::move(t);
   }
