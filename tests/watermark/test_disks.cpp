@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <complex>
+#include <tuple>
 #include <vector>
 
 namespace umbi {
@@ -24,6 +25,38 @@ std::vector<double> random_grid(const watermark::DiskOptions& o, std::uint64_t s
   for (auto& x : h) x = rng.uniform(-1.0, 1.0);
   return h;
 }
+
+// The 20 000-vertex unit sphere and a seed at its vertex 17 (a surface point given as an umbilic), the setup of
+// the disk map and disk transfer tests.
+struct SphereSeed {
+  Mesh m;
+  Topology t;
+  umbilics::Umbilic u;
+  SphereSeed() {
+    synthetic::SurfaceOptions so;
+    so.shape = synthetic::Shape::sphere;
+    so.vertices = 20000;
+    m = synthetic::make_surface(so);
+    t = Topology::build(m);
+    const auto p = geodesic::vertex_point(m, t, 17);
+    u.triangle = p.face;
+    u.barycentric = p.barycentric;
+  }
+};
+
+// A disk of radius 0.6 on that sphere and its transfer rows (disk_rows) along the mesh's normals.
+struct SphereDiskRows : SphereSeed {
+  watermark::DiskOptions o;
+  watermark::Disk d;
+  std::vector<Vec3> normals;
+  std::vector<Eigen::Triplet<double>> rows;
+  int nrows = 0;
+  SphereDiskRows() {
+    d = watermark::build_disk(m, t, u, 0.6, o);
+    normals = vertex_normals(m);
+    watermark::disk_rows(d, normals, rows, nrows);
+  }
+};
 
 // With no guard (window 1 everywhere) synthesis then analysis is the identity on the modes (real k = 0 ones included): the radial functions
 // are orthonormal for the grid's area weight and the angular orders stay below the sectors' Nyquist limit.
@@ -95,18 +128,13 @@ TEST(DiskMark, MarkedGridReadsItsBitsAndSparesTheSeed) {
 // the conformal map of the cap onto the unit disk (the harmonic map with an arc-length boundary):
 // r = tan(ρ/2) / tan(R/2), i.e. ρ = 2·atan(r·tan(R/2)).
 TEST(DiskMap, SphericalCapIsMappedConformally) {
-  synthetic::SurfaceOptions so;
-  so.shape = synthetic::Shape::sphere;
-  so.vertices = 20000;
-  const Mesh m = synthetic::make_surface(so);
-  const Topology t = Topology::build(m);
+  const SphereSeed sphere;
+  const Mesh& m = sphere.m;
+  const Topology& t = sphere.t;
+  const umbilics::Umbilic& u = sphere.u;
   const watermark::DiskOptions o;
   for (double R : {0.3, 0.6}) {
-    umbilics::Umbilic u;
-    const auto p = geodesic::vertex_point(m, t, 17);
-    u.triangle = p.face;
-    u.barycentric = p.barycentric;
-    const Vec3 c = geodesic::position(m, p).normalized();
+    const Vec3 c = geodesic::position(m, geodesic::SurfacePoint{u.triangle, u.barycentric}).normalized();
     const watermark::Disk d = watermark::build_disk(m, t, u, R, o);
     ASSERT_EQ(d.samples.size(), static_cast<std::size_t>(o.rings * o.sectors));
     EXPECT_GT(d.vertices, 100);
@@ -130,22 +158,9 @@ TEST(DiskMap, SphericalCapIsMappedConformally) {
 // later transfer iterations — never leave more than before (the residual map I − B N⁻¹ Bᵀ is a contraction:
 // the ridge and bending make one solve fall short). Sphere of 20 000 vertices, disk of radius 0.6.
 TEST(DiskTransfer, CorrectionsOnOneOperatorConvergeToTheGridDisplacement) {
-  synthetic::SurfaceOptions so;
-  so.shape = synthetic::Shape::sphere;
-  so.vertices = 20000;
-  const Mesh m = synthetic::make_surface(so);
-  const Topology t = Topology::build(m);
-  const watermark::DiskOptions o;
-  umbilics::Umbilic u;
-  const auto p = geodesic::vertex_point(m, t, 17);
-  u.triangle = p.face;
-  u.barycentric = p.barycentric;
-  const watermark::Disk d = watermark::build_disk(m, t, u, 0.6, o);
+  const SphereDiskRows sd;
+  const auto& [m, o, d, normals, rows, nrows] = std::tie(sd.m, sd.o, sd.d, sd.normals, sd.rows, sd.nrows);
   ASSERT_FALSE(d.samples.empty());
-  const std::vector<Vec3> normals = vertex_normals(m);
-  std::vector<Eigen::Triplet<double>> rows;
-  int nrows = 0;
-  watermark::disk_rows(d, normals, rows, nrows);
   ASSERT_GT(nrows, o.rings * o.sectors / 2);
   const watermark::NormalTransfer op(m, normals, rows, nrows, /*bending=*/1.0);
   // The target: a smooth bump field of amplitude 1e-3 over the grid (a mark's order of magnitude, radius 1).
@@ -207,21 +222,8 @@ TEST(DiskTransfer, CorrectionsOnOneOperatorConvergeToTheGridDisplacement) {
 // displacement decay within a few rings of the last pinned vertex, so the two agree closely, and with rings
 // enough to cover the mesh the restriction is the whole system, bit for bit.
 TEST(DiskTransfer, SupportRestrictedSolveMatchesTheWholeMesh) {
-  synthetic::SurfaceOptions so;
-  so.shape = synthetic::Shape::sphere;
-  so.vertices = 20000;
-  const Mesh m = synthetic::make_surface(so);
-  const Topology t = Topology::build(m);
-  const watermark::DiskOptions o;
-  umbilics::Umbilic u;
-  const auto p = geodesic::vertex_point(m, t, 17);
-  u.triangle = p.face;
-  u.barycentric = p.barycentric;
-  const watermark::Disk d = watermark::build_disk(m, t, u, 0.6, o);
-  const std::vector<Vec3> normals = vertex_normals(m);
-  std::vector<Eigen::Triplet<double>> rows;
-  int nrows = 0;
-  watermark::disk_rows(d, normals, rows, nrows);
+  const SphereDiskRows sd;
+  const auto& [m, d, normals, rows, nrows] = std::tie(sd.m, sd.d, sd.normals, sd.rows, sd.nrows);
   std::vector<double> target(d.samples.size()), rhs;
   for (std::size_t q = 0; q < target.size(); ++q) target[q] = 1e-3 * std::sin(0.37 * static_cast<double>(q));  // rough: the hard case
   watermark::disk_rhs(d, target, rhs);
