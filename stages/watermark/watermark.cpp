@@ -625,6 +625,8 @@ NormalTransfer::NormalTransfer(const Mesh& m, std::vector<Vec3> normals, const s
     // smoothly instead of staying put (spikes); scaled so that its trace is bending × excess times the data
     // term's.
     const CotanLaplacian op = cotan_laplacian(m);
+    // Two paths for one K: the whole mesh's keeps its own operation order, so the curved triangles' transfers
+    // (whose rows cover the mesh) stay bit for bit what they were; the support's avoids forming all of K.
     if (active.empty()) {
       const Eigen::SparseMatrix<double> K =
           Eigen::SparseMatrix<double>(op.stiffness.transpose()) * (op.mass.cwiseInverse().asDiagonal() * op.stiffness);
